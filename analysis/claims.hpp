@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/metric_schema.hpp"
 #include "core/params.hpp"
 
 namespace usv {
@@ -21,7 +22,7 @@ struct ClaimResult {
 };
 
 // Run key: "<scenario>/<config>", e.g. "straight/binn_ntsm", "circle/binn_ntsm-ndob".
-using RunMetricsMap = std::map<std::string, json>;
+using RunMetricsMap = std::map<std::string, RunMetrics>;
 
 std::vector<ClaimResult> evaluate_claims(const RunMetricsMap& runs);
 

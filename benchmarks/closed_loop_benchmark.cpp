@@ -64,7 +64,7 @@ void BM_PaperRun(benchmark::State& state, const char* name) {
   const usv::Scenario s = usv::build_scenario(scenario(name));
   for (auto _ : state) {
     const auto r = usv::run_in_memory(s);
-    benchmark::DoNotOptimize(r.metrics.iae);
+    benchmark::DoNotOptimize(r.metrics[usv::Metric::iae]);
   }
 }
 BENCHMARK_CAPTURE(BM_PaperRun, paper_straight, "paper_straight")->Unit(benchmark::kMillisecond);

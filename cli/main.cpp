@@ -42,15 +42,18 @@ int cmd_simulate(const std::string& scenario_path, const std::string& out, const
   usv::RunOptions opt;
   opt.progress = usv::progress_wanted();
   const auto r = usv::run_to_dir(j, out, opt);
-  const auto& m = r.metrics_json;
   if (r.status.diverged) {
     std::fprintf(stderr, "usvbench: run diverged at t = %.6g s (%s); results up to then are in %s\n",
                  r.status.diverged_time, r.status.diverged_reason.c_str(), out.c_str());
     return kExitDiverged;
   }
-  std::printf("ok: %s -> %s  (IAE %.6g m s, final e_p %.6g m, settling %s, %.3f s wall)\n", scenario_path.c_str(),
-              out.c_str(), m["iae"].get<double>(), m["final_ep"].get<double>(),
-              m["settling_time"].is_null() ? "never" : (std::to_string(m["settling_time"].get<double>()) + " s").c_str(),
+  using usv::Metric;
+  const auto& m = r.metrics;
+  std::printf("ok: %s -> %s  (%s %.6g %s, %s %.6g %s, %s %s, %.3f s wall)\n", scenario_path.c_str(), out.c_str(),
+              usv::metric_name(Metric::iae), m[Metric::iae], usv::metric_def(Metric::iae).unit,
+              usv::metric_name(Metric::final_ep), m[Metric::final_ep], usv::metric_def(Metric::final_ep).unit,
+              usv::metric_name(Metric::settling_time),
+              m.has(Metric::settling_time) ? (std::to_string(m[Metric::settling_time]) + " s").c_str() : "never",
               r.status.wall_seconds);
   return kExitOk;
 }

@@ -28,18 +28,31 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Columns of runs.csv after run, config, seed, the drawn variables, status and diverged_time.
-const char* kMetricColumns[] = {"t_end", "iae", "ise", "itae", "rms_ep", "rms_ep_steady", "settling_time",
-                                "peak_ep_after_settling", "final_ep", "settling_time_velocity", "iae_ue", "iae_ve",
-                                "effort_tau_u", "effort_tau_r", "peak_tau_u", "peak_tau_r", "chattering_tau_u",
-                                "chattering_tau_r", "saturated_fraction", "dist_rms_error_u", "dist_rms_error_v",
-                                "dist_rms_error_r", "b_guarded_steps"};
+// Columns of runs.csv after run, config, seed, the drawn variables, status and
+// diverged_time: every deterministic metric of the schema (wall time would make
+// the file depend on the machine and the thread count).
+std::vector<Metric> journal_metrics() {
+  std::vector<Metric> m;
+  for (const auto& d : metric_schema())
+    if (d.deterministic) m.push_back(d.id);
+  return m;
+}
+const std::vector<Metric>& kJournalMetrics() {
+  static const std::vector<Metric> m = journal_metrics();
+  return m;
+}
 
-// Metrics summarised per configuration (lower is better for every one).
-const char* kSummaryMetrics[] = {"iae", "rms_ep", "rms_ep_steady", "final_ep", "settling_time",
-                                 "settling_time_velocity", "peak_tau_u", "peak_tau_r", "chattering_tau_u",
-                                 "chattering_tau_r", "effort_tau_u", "effort_tau_r", "saturated_fraction",
-                                 "dist_rms_error_u", "dist_rms_error_v", "dist_rms_error_r"};
+// Metrics summarised per configuration and compared in pairs.
+std::vector<Metric> summary_metric_list() {
+  std::vector<Metric> m;
+  for (const auto& d : metric_schema())
+    if (d.in_summary) m.push_back(d.id);
+  return m;
+}
+const std::vector<Metric>& kSummary() {
+  static const std::vector<Metric> m = summary_metric_list();
+  return m;
+}
 
 constexpr const char* kJournal = "runs.journal.csv";
 
@@ -47,29 +60,18 @@ std::string header(const Sweep& s) {
   std::string h = "run,config,seed";
   for (const auto& v : s.variables) h += "," + v.key;
   h += ",status,diverged_time";
-  for (const char* m : kMetricColumns) h += std::string(",") + m;
+  for (Metric m : kJournalMetrics()) h += std::string(",") + metric_name(m);
   return h;
 }
 
-std::string field(const json& m, const std::string& path) {
-  const json* v = json_at(m, path);
-  if (!v || v->is_null()) return "";
-  if (v->is_number_integer()) return std::to_string(v->get<long long>());
-  return format_number(v->get<double>());
-}
-
-std::string metric_path(const std::string& col) {
-  for (const char* grp : {"dist_rms_error_"})
-    if (col.rfind(grp, 0) == 0) return std::string("dist_rms_error.") + col.substr(std::string(grp).size());
-  return col;
-}
+std::string field(double v) { return std::isfinite(v) ? format_number(v) : ""; }
 
 std::string format_row(long run, const std::string& config, const RunDraw& d, const std::string& status,
-                       const json& metrics) {
+                       const RunMetrics* metrics) {
   std::string r = std::to_string(run) + "," + config + "," + std::to_string(d.seed);
   for (const auto& v : d.values) r += "," + v;
-  r += "," + status + "," + (metrics.is_null() ? "" : field(metrics, "diverged_time"));
-  for (const char* m : kMetricColumns) r += "," + (metrics.is_null() ? "" : field(metrics, metric_path(m)));
+  r += "," + status + "," + (metrics ? field(metrics->diverged_time) : "");
+  for (Metric m : kJournalMetrics()) r += "," + (metrics ? field((*metrics)[m]) : "");
   return r;
 }
 
@@ -88,7 +90,7 @@ std::vector<std::string> split_csv(const std::string& line) {
   return out;
 }
 
-constexpr std::size_t kNumSummary = std::size(kSummaryMetrics);
+constexpr std::size_t kNumSummary = kSummaryMetricCount;
 
 // One journal row, kept compact: the line itself plus what the statistics need.
 struct Row {
@@ -96,7 +98,7 @@ struct Row {
   std::size_t config = 0;
   std::string line;
   std::string status;
-  double metric[kNumSummary];  // kSummaryMetrics, NaN where empty
+  double metric[kNumSummary];  // kSummary(), NaN where empty
 };
 
 double to_double(const std::string& f) { return f.empty() ? std::nan("") : std::stod(f); }
@@ -117,7 +119,7 @@ std::vector<Row> read_journal(const std::string& path, const Sweep& s, const std
   for (std::size_t i = 0; i < ncol; ++i) {
     if (cols[i] == "status") status_col = i;
     for (std::size_t k = 0; k < kNumSummary; ++k)
-      if (cols[i] == kSummaryMetrics[k]) metric_col[k] = i;
+      if (cols[i] == metric_name(kSummary()[k])) metric_col[k] = i;
   }
   std::map<std::string, std::size_t> config_index;
   for (std::size_t i = 0; i < s.configs.size(); ++i) config_index[s.configs[i].name] = i;
@@ -209,8 +211,8 @@ Finalized summarise(const Sweep& s, const std::vector<Row>& rows) {
     cj["invalid"] = invalid[c];
     f.diverged += diverged[c];
     json mj;
-    for (std::size_t k = 0; k < std::size(kSummaryMetrics); ++k) {
-      const char* m = kSummaryMetrics[k];
+    for (std::size_t k = 0; k < kNumSummary; ++k) {
+      const char* m = metric_name(kSummary()[k]);
       std::vector<double> v;
       long missing = 0;
       for (double x : values[c][k]) {
@@ -228,8 +230,8 @@ Finalized summarise(const Sweep& s, const std::vector<Row>& rows) {
   f.paired = json::object();
   for (std::size_t c = 1; c < s.configs.size(); ++c) {
     json pj;
-    for (std::size_t k = 0; k < std::size(kSummaryMetrics); ++k) {
-      const char* m = kSummaryMetrics[k];
+    for (std::size_t k = 0; k < kNumSummary; ++k) {
+      const char* m = metric_name(kSummary()[k]);
       std::vector<double> a, b;  // a: this configuration, b: the reference (first)
       for (std::size_t i = 0; i < nr; ++i) {
         const double x = values[c][k][i], y = values[0][k][i];
@@ -263,7 +265,8 @@ std::string summary_csv(const Sweep& s, const Finalized& f) {
   auto g = [](const json& j, const char* k) { return j.contains(k) && !j[k].is_null() ? format_number(j[k].get<double>()) : std::string(); };
   for (const auto& c : s.configs) {
     const json& cj = f.summary[c.name];
-    for (const char* m : kSummaryMetrics) {
+    for (Metric id : kSummary()) {
+      const char* m = metric_name(id);
       const json& b = cj["metrics"][m];
       o += c.name + "," + m + "," + std::to_string(b["n"].get<long>()) + "," + std::to_string(b["missing"].get<long>()) +
            "," + g(b, "mean") + "," + g(b, "std") + "," + g(b, "median") + "," + g(b, "p5") + "," + g(b, "p95") + "," +
@@ -280,7 +283,8 @@ std::string paired_csv(const Sweep& s, const Finalized& f) {
   auto g = [](const json& j) { return j.is_null() ? std::string() : format_number(j.get<double>()); };
   for (std::size_t c = 1; c < s.configs.size(); ++c) {
     const json& pj = f.paired[s.configs[c].name];
-    for (const char* m : kSummaryMetrics) {
+    for (Metric id : kSummary()) {
+      const char* m = metric_name(id);
       const json& e = pj[m];
       o += s.configs[c].name + "," + s.configs[0].name + "," + m + "," + std::to_string(e["pairs"].get<long>());
       if (e["pairs"].get<long>() > 0)
@@ -312,8 +316,9 @@ void write_report(const std::string& dir, const Sweep& s, const Finalized& f, co
     rows.push_back({c.name, std::to_string(cj["runs"].get<long>()), std::to_string(cj["diverged"].get<long>())});
   }
   r.table({"configuration", "runs", "diverged"}, rows);
-  for (const char* m : {"iae", "rms_ep_steady", "final_ep", "settling_time", "peak_tau_u", "peak_tau_r",
-                        "chattering_tau_r", "dist_rms_error_r"}) {
+  for (Metric id : {Metric::iae, Metric::rms_ep_steady, Metric::final_ep, Metric::settling_time, Metric::peak_tau_u,
+                    Metric::peak_tau_r, Metric::chattering_tau_r, Metric::dist_rms_error_r}) {
+    const char* m = metric_name(id);
     rows.clear();
     for (const auto& c : s.configs) {
       const json& b = f.summary[c.name]["metrics"][m];
@@ -332,7 +337,9 @@ void write_report(const std::string& dir, const Sweep& s, const Finalized& f, co
                 "configuration is lower (better), ties count half; two-sided Wilcoxon signed-rank p-value.");
     rows.clear();
     for (std::size_t c = 1; c < s.configs.size(); ++c)
-      for (const char* m : {"iae", "rms_ep_steady", "final_ep", "settling_time", "peak_tau_r", "chattering_tau_r"}) {
+      for (Metric id : {Metric::iae, Metric::rms_ep_steady, Metric::final_ep, Metric::settling_time, Metric::peak_tau_r,
+                        Metric::chattering_tau_r}) {
+        const char* m = metric_name(id);
         const json& e = f.paired[s.configs[c].name][m];
         if (e["pairs"].get<long>() == 0) {
           rows.push_back({s.configs[c].name, m, "0", "—", "—", "—", "—"});
@@ -443,20 +450,20 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
       const RunDraw d = draw_run(s, run);
       const json spec = configured_scenario(s, d, c);
       std::string status = "ok";
-      json metrics;
+      std::optional<RunMetrics> metrics;
       try {
         if (run < s.keep) {
           RunOptions ro;
           metrics = run_to_dir(spec, opt.out + "/trajectories/run_" + std::to_string(run) + "/" + s.configs[c].name, ro)
-                        .metrics_json;
+                        .metrics;
         } else {
-          metrics = run_in_memory(build_scenario(spec)).metrics_json;
+          metrics = run_in_memory(build_scenario(spec)).metrics;
         }
-        if (metrics["diverged"].get<bool>()) status = "diverged";
+        if (metrics->diverged) status = "diverged";
       } catch (const InputError&) {
         status = "invalid";  // a draw gave a non-physical scenario: a row, never a crash
       }
-      row = format_row(run, s.configs[c].name, d, status, metrics) + "\n";
+      row = format_row(run, s.configs[c].name, d, status, metrics ? &*metrics : nullptr) + "\n";
     } catch (const std::exception& e) {
 #pragma omp critical(mc_errors)
       errors.push_back(e.what());

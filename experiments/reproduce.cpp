@@ -85,41 +85,36 @@ namespace {
 
 std::string run_dir(const ReproductionRun& r) { return "runs/" + r.scenario + "/" + r.config; }
 
-std::string num_or_empty(const json& m, const char* key) {
-  auto it = m.find(key);
-  if (it == m.end() || it->is_null()) return "";
-  return format_number(it->get<double>());
-}
+std::string num_or_empty(double v) { return std::isfinite(v) ? format_number(v) : ""; }
 
-const char* kSummaryMetrics[] = {"settling_time", "settling_time_velocity", "iae", "rms_ep", "rms_ep_steady",
-                                 "final_ep", "iae_ue", "iae_ve", "peak_tau_u", "peak_tau_r", "chattering_tau_u",
-                                 "chattering_tau_r", "effort_tau_u", "effort_tau_r", "saturated_fraction",
-                                 "b_guarded_steps", "wall_seconds"};
-
-std::string summary_csv(const std::vector<ReproductionRun>& plan, const std::vector<json>& metrics) {
+std::string summary_csv(const std::vector<ReproductionRun>& plan, const std::vector<RunMetrics>& metrics) {
   std::string o = "scenario,config,controller,observer,diverged,diverged_time";
-  for (const char* k : kSummaryMetrics) o += std::string(",") + k;
-  o += ",dist_rms_error_u,dist_rms_error_v,dist_rms_error_r,dist_rms_u,dist_rms_v,dist_rms_r\n";
+  for (const auto& d : metric_schema()) o += std::string(",") + d.name;
+  o += "\n";
   for (std::size_t i = 0; i < plan.size(); ++i) {
-    const json& m = metrics[i];
+    const RunMetrics& m = metrics[i];
     o += plan[i].scenario + "," + plan[i].config + "," + plan[i].spec["controller"]["type"].get<std::string>() + "," +
-         plan[i].spec["observer"].value("type", std::string("neso")) + "," + (m["diverged"].get<bool>() ? "1" : "0") +
-         "," + num_or_empty(m, "diverged_time");
-    for (const char* k : kSummaryMetrics) o += "," + num_or_empty(m, k);
-    for (const char* grp : {"dist_rms_error", "dist_rms"})
-      for (const char* ch : {"u", "v", "r"}) o += "," + num_or_empty(m[grp], ch);
+         plan[i].spec["observer"].value("type", std::string("neso")) + "," + (m.diverged ? "1" : "0") + "," +
+         num_or_empty(m.diverged_time);
+    for (const auto& d : metric_schema()) o += "," + num_or_empty(m[d.id]);
     o += "\n";
   }
   return o;
 }
 
-std::string opt_s(const json& m, const char* key, const char* unit) {
-  auto it = m.find(key);
-  if (it == m.end() || it->is_null()) return "never";
-  return fmt(it->get<double>()) + unit;
+// A cell: the value with its unit, or "never" for a censored metric that never happened.
+std::string cell(const RunMetrics& m, Metric id) {
+  if (!m.has(id)) return metric_def(id).missing == Missing::censored ? "never" : "—";
+  const std::string u = metric_def(id).unit;
+  return fmt(m[id]) + (u == "1" ? "" : " " + u);
 }
 
-void write_report(const std::string& dir, const std::vector<ReproductionRun>& plan, const std::vector<json>& metrics,
+std::string header_of(Metric id) {
+  const std::string u = metric_def(id).unit;
+  return std::string(metric_name(id)) + (u == "1" ? "" : " [" + u + "]");
+}
+
+void write_report(const std::string& dir, const std::vector<ReproductionRun>& plan, const std::vector<RunMetrics>& metrics,
                   const std::vector<ClaimResult>& claims, const std::vector<std::string>& figures, double wall,
                   const ReproduceOptions& opt) {
   Report r("usvbench reproduction: Xu et al. (2024), BINN-NTSM control of an underactuated USV");
@@ -136,23 +131,22 @@ void write_report(const std::string& dir, const std::vector<ReproductionRun>& pl
   r.table({"id", "claim", "measurement", "verdict", "numbers"}, rows);
   r.heading("Metrics of every run");
   rows.clear();
+  const Metric shown[] = {Metric::settling_time, Metric::settling_time_velocity, Metric::rms_ep_steady,
+                          Metric::final_ep, Metric::peak_tau_u, Metric::peak_tau_r, Metric::chattering_tau_r,
+                          Metric::saturated_fraction, Metric::b_guarded_steps};
   for (std::size_t i = 0; i < plan.size(); ++i) {
-    const json& m = metrics[i];
-    rows.push_back({plan[i].scenario, plan[i].config,
-                    m["diverged"].get<bool>() ? "diverged at " + fmt(m["diverged_time"].get<double>()) + " s" : "no",
-                    opt_s(m, "settling_time", " s"), opt_s(m, "settling_time_velocity", " s"),
-                    fmt(m["rms_ep_steady"].is_null() ? NAN : m["rms_ep_steady"].get<double>()),
-                    fmt(m["final_ep"].is_null() ? NAN : m["final_ep"].get<double>()),
-                    fmt(m["peak_tau_u"].is_null() ? NAN : m["peak_tau_u"].get<double>()),
-                    fmt(m["peak_tau_r"].is_null() ? NAN : m["peak_tau_r"].get<double>()),
-                    fmt(m["chattering_tau_r"].is_null() ? NAN : m["chattering_tau_r"].get<double>()),
-                    fmt(m["saturated_fraction"].is_null() ? NAN : m["saturated_fraction"].get<double>()),
-                    std::to_string(m["b_guarded_steps"].get<long>())});
+    const RunMetrics& m = metrics[i];
+    std::vector<std::string> row = {plan[i].scenario, plan[i].config,
+                                    m.diverged ? "diverged at " + fmt(m.diverged_time) + " s" : "no"};
+    for (Metric id : shown) row.push_back(cell(m, id));
+    rows.push_back(row);
   }
-  r.table({"scenario", "config", "diverged", "settling (1 m)", "velocity settling (0.1 m/s)", "RMS e_p last 25 % [m]",
-           "final e_p [m]", "peak |tau_u| [N]", "peak |tau_r| [N m]", "chattering tau_r [N m/s]", "saturated fraction",
-           "b guarded steps"},
-          rows);
+  std::vector<std::string> head = {"scenario", "config", "diverged"};
+  for (Metric id : shown) head.push_back(header_of(id));
+  r.table(head, rows);
+  r.paragraph("Metric meanings: settling_time = " + std::string(metric_def(Metric::settling_time).meaning) +
+              "; settling_time_velocity = " + metric_def(Metric::settling_time_velocity).meaning +
+              "; rms_ep_steady = " + metric_def(Metric::rms_ep_steady).meaning + ".");
   r.paragraph("Scenarios: `straight` = section 4.1, `circle` = section 4.2 (nu0 = [0, 0, pi/6] as printed), "
               "`*_limited` = the same with |tau_u| <= " + fmt(kTauUMax) + " N and |tau_r| <= " + fmt(kTauRMax) +
               " N m applied by the plant, `circle_heading` = section 4.2 with the initial heading psi0 = pi/6 and "
@@ -178,6 +172,7 @@ int reproduce(const ReproduceOptions& opt) {
   fs::create_directories(opt.out);
 
   std::vector<json> metrics(plan.size());
+  std::vector<RunMetrics> typed(plan.size());
   std::vector<std::string> errors(plan.size());
   std::atomic<int> done{0};
   ProgressBar bar("reproduce", opt.progress);
@@ -187,6 +182,7 @@ int reproduce(const ReproduceOptions& opt) {
     try {
       const RunOutcome o = run_to_dir(plan[i].spec, opt.out + "/" + run_dir(plan[i]));
       metrics[i] = o.metrics_json;
+      typed[i] = o.metrics;
     } catch (const std::exception& e) {
       errors[i] = e.what();
     }
@@ -202,12 +198,12 @@ int reproduce(const ReproduceOptions& opt) {
   int diverged = 0;
   json summary = json::array();
   for (std::size_t i = 0; i < plan.size(); ++i) {
-    by_key[plan[i].scenario + "/" + plan[i].config] = metrics[i];
-    diverged += metrics[i]["diverged"].get<bool>() ? 1 : 0;
+    by_key[plan[i].scenario + "/" + plan[i].config] = typed[i];
+    diverged += typed[i].diverged ? 1 : 0;
     summary.push_back({{"scenario", plan[i].scenario}, {"config", plan[i].config}, {"metrics", metrics[i]}});
   }
   const auto claims = evaluate_claims(by_key);
-  write_file_atomic(opt.out + "/summary.csv", summary_csv(plan, metrics));
+  write_file_atomic(opt.out + "/summary.csv", summary_csv(plan, typed));
   write_file_atomic(opt.out + "/summary.json", summary.dump(2) + "\n");
   write_file_atomic(opt.out + "/claims.json", claims_json(claims).dump(2) + "\n");
 
@@ -222,7 +218,7 @@ int reproduce(const ReproduceOptions& opt) {
     std::sort(figures.begin(), figures.end());
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_report(opt.out, plan, metrics, claims, figures, wall, opt);
+  write_report(opt.out, plan, typed, claims, figures, wall, opt);
   return diverged;
 }
 

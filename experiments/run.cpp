@@ -31,7 +31,7 @@ RunOutcome run_to_dir(const json& scenario_json, const std::string& out_dir, con
     r.status = run_simulation(s, metrics, progress);
   }
   bar.finish();
-  r.metrics = metrics.result();
+  r.metrics = metrics.result(r.status);
   r.metrics_json = metrics_json(r.metrics, r.status, s);
   out.write_json("metrics.json", r.metrics_json);
   out.write_json("scenario.json", r.resolved_scenario);
@@ -43,7 +43,7 @@ RunOutcome run_in_memory(const Scenario& s) {
   RunOutcome r;
   MetricsAccumulator metrics = make_metrics(s);
   r.status = run_simulation(s, metrics);
-  r.metrics = metrics.result();
+  r.metrics = metrics.result(r.status);
   r.metrics_json = metrics_json(r.metrics, r.status, s);
   r.resolved_scenario = s.resolved();
   return r;

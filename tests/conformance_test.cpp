@@ -170,8 +170,8 @@ TEST_P(Conformance, TracksPaperStraightWithDefaultsWithoutDiverging) {
   // e_p(0) = 53.9 m; every plug-in's documented defaults must bring it down to
   // under 10 % by t = 100 s. The steady-state bound (RMS over 75-100 s) admits
   // the slowest default, ntsm with the paper's gains (11.2 m, final 2.4 m).
-  EXPECT_LT(r.metrics.final_ep, 5.0);
-  EXPECT_LT(r.metrics.rms_ep_steady, 15.0);
+  EXPECT_LT(r.metrics[Metric::final_ep], 5.0);
+  EXPECT_LT(r.metrics[Metric::rms_ep_steady], 15.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllRegistered, Conformance, ::testing::ValuesIn(all_plugins()),

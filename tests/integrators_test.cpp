@@ -194,7 +194,7 @@ TEST(SimulatorIntegrators, Dp5AndRk4AgreeOnPaperStraight) {
     MetricsAccumulator acc(s.metrics.settling_band, (1.0 - s.metrics.steady_fraction) * s.sim.t_final);
     SinkFanout both({&last, &acc});
     const RunStatus st = run_simulation(s, both);
-    m = acc.result();
+    m = acc.result(st);
     return st;
   };
   LastSample a, b;
@@ -213,10 +213,11 @@ TEST(SimulatorIntegrators, Dp5AndRk4AgreeOnPaperStraight) {
     EXPECT_NEAR(a.last.x.eta[i], b.last.x.eta[i], 1e-4 * (1 + std::fabs(a.last.x.eta[i]))) << "eta " << i;
     EXPECT_NEAR(a.last.x.nu[i], b.last.x.nu[i], 1e-4 * (1 + std::fabs(a.last.x.nu[i]))) << "nu " << i;
   }
-  EXPECT_NEAR(ma.iae, mb.iae, 1e-4 * ma.iae);
-  EXPECT_NEAR(ma.ise, mb.ise, 1e-4 * ma.ise);
-  EXPECT_NEAR(ma.final_ep, mb.final_ep, 1e-3 * (1e-3 + ma.final_ep));
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(ma.dist_rms_error[i], mb.dist_rms_error[i], 1e-3 * ma.dist_rms_error[i]);
+  using M = Metric;
+  EXPECT_NEAR(ma[M::iae], mb[M::iae], 1e-4 * ma[M::iae]);
+  EXPECT_NEAR(ma[M::ise], mb[M::ise], 1e-4 * ma[M::ise]);
+  EXPECT_NEAR(ma[M::final_ep], mb[M::final_ep], 1e-3 * (1e-3 + ma[M::final_ep]));
+  for (M k : {M::dist_rms_error_u, M::dist_rms_error_v, M::dist_rms_error_r}) EXPECT_NEAR(ma[k], mb[k], 1e-3 * ma[k]);
 }
 
 }  // namespace

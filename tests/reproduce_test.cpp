@@ -62,9 +62,13 @@ TEST(Reproduce, ShortHorizonWritesRunsSummaryClaimsFiguresAndReports) {
   EXPECT_NE(md.find("shortened horizon"), std::string::npos);
 }
 
-json metrics_with(double settling, double rms, double chat_u, double chat_r) {
-  return {{"diverged", false}, {"settling_time", settling}, {"rms_ep_steady", rms}, {"chattering_tau_u", chat_u},
-          {"chattering_tau_r", chat_r}, {"settling_band", 1.0}};
+RunMetrics metrics_with(double settling, double rms, double chat_u, double chat_r) {
+  RunMetrics m;
+  m[Metric::settling_time] = settling;
+  m[Metric::rms_ep_steady] = rms;
+  m[Metric::chattering_tau_u] = chat_u;
+  m[Metric::chattering_tau_r] = chat_r;
+  return m;
 }
 
 TEST(Claims, VerdictsFollowTheNumbers) {
@@ -83,8 +87,8 @@ TEST(Claims, VerdictsFollowTheNumbers) {
   EXPECT_EQ(verdict("C2"), "holds");         // more accurate on both
   EXPECT_EQ(verdict("C6"), "partly");        // tau_r chatters more on the circle
   EXPECT_EQ(verdict("C4"), "not testable");  // no limited runs given
-  runs["circle/binn_ntsm"]["settling_time"] = nullptr;  // never settles
-  runs["straight/binn_ntsm"]["diverged"] = true;
+  runs["circle/binn_ntsm"][Metric::settling_time] = std::nan("");  // never settles
+  runs["straight/binn_ntsm"].diverged = true;
   claims = evaluate_claims(runs);
   EXPECT_EQ(verdict("C1"), "does not hold");
 }

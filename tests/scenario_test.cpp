@@ -56,7 +56,7 @@ void expect_runs_to_end_and_round_trips(const std::string& name, double t_final,
   MetricsAccumulator acc(s.metrics.settling_band, (1.0 - s.metrics.steady_fraction) * s.sim.t_final);
   SinkFanout both({&all, &acc});
   const RunStatus st = run_simulation(s, both);
-  const RunMetrics m = acc.result();
+  const RunMetrics m = acc.result(st);
   const json mj = metrics_json(m, st, s);
   EXPECT_FALSE(st.diverged) << st.diverged_reason;
   EXPECT_FALSE(mj["diverged"].get<bool>());
@@ -65,8 +65,8 @@ void expect_runs_to_end_and_round_trips(const std::string& name, double t_final,
   EXPECT_EQ(mj["t_end"].get<double>(), t_final);
   EXPECT_EQ(st.samples, samples);
   EXPECT_EQ(st.steps, std::lround(t_final / 1e-3));
-  EXPECT_TRUE(std::isfinite(m.iae));
-  EXPECT_TRUE(std::isfinite(m.final_ep));
+  EXPECT_TRUE(std::isfinite(m[Metric::iae]));
+  EXPECT_TRUE(std::isfinite(m[Metric::final_ep]));
   const auto& a = all.s;
   ASSERT_FALSE(a.empty());
   EXPECT_EQ(a.back().t, t_final);
@@ -142,7 +142,9 @@ TEST(Overrides, ObserverTypeIdealReplacesTheNesoSectionAndRuns) {
   const RunOutcome r = run_in_memory(s);
   EXPECT_FALSE(r.status.diverged);
   EXPECT_EQ(r.status.t_end, 5.0);
-  EXPECT_EQ(r.metrics.dist_rms_error, Vec3::Zero());
+  EXPECT_EQ(r.metrics[Metric::dist_rms_error_ext_u], 0.0);
+  EXPECT_EQ(r.metrics[Metric::dist_rms_error_ext_v], 0.0);
+  EXPECT_EQ(r.metrics[Metric::dist_rms_error_ext_r], 0.0);
 }
 
 TEST(Overrides, TypeChangeAppliesBeforeOtherKeysOfTheSameSectionInAnyOrder) {
