@@ -72,7 +72,7 @@ void compare(const RunMetricsMap& runs, const std::vector<std::string>& scenario
 ClaimResult comparison(const RunMetricsMap& runs, std::string id, std::string claim, std::string measurement,
                        const std::vector<std::string>& scenarios, const std::string& a, const std::string& b,
                        const std::vector<Metric>& metrics) {
-  ClaimResult c{std::move(id), std::move(claim), std::move(measurement), "", ""};
+  ClaimResult c{std::move(id), std::move(claim), std::move(measurement), "", "", ""};
   std::vector<int> out;
   for (Metric id : metrics) compare(runs, scenarios, a, b, id, out, c.numbers);
   c.verdict = combine(out);
@@ -107,7 +107,7 @@ std::vector<ClaimResult> evaluate_claims(const RunMetricsMap& runs) {
   {
     // Normalised RMS estimation error per channel; "accurate" = below 20 % of the disturbance's RMS.
     ClaimResult c{"C7", "NESO estimates the disturbances accurately and quickly (Fig. 5, 8)",
-                  "RMS(tau_d^ - tau_d) / RMS(tau_d) per channel, binn_ntsm + neso; accurate if < 0.2", "", ""};
+                  "RMS(tau_d^ - tau_d) / RMS(tau_d) per channel, binn_ntsm + neso; accurate if < 0.2", "", "", ""};
     std::vector<int> o;
     for (const auto& sc : primary) {
       const RunMetrics* m = find_run(runs, sc + "/binn_ntsm");
@@ -128,7 +128,7 @@ std::vector<ClaimResult> evaluate_claims(const RunMetricsMap& runs) {
   }
   {
     ClaimResult c{"C8", "NESO is faster than the NDOB, which lags (sec. 4.1, Fig. 5c)",
-                  "RMS disturbance-estimate error per channel, neso vs ndob (same controller)", "", ""};
+                  "RMS disturbance-estimate error per channel, neso vs ndob (same controller)", "", "", ""};
     std::vector<int> o;
     for (const auto& sc : primary) {
       const RunMetrics* a = find_run(runs, sc + "/binn_ntsm");
@@ -150,7 +150,7 @@ std::vector<ClaimResult> evaluate_claims(const RunMetricsMap& runs) {
   {
     ClaimResult c{"C9", "Position and velocity errors converge (to a bound) in finite time (sec. 3.4, conclusion 3)",
                   "binn_ntsm + neso: final e_p below the 1 m band and final |(ue, ve)| below 0.1 m/s, no divergence",
-                  "", ""};
+                  "", "", ""};
     std::vector<int> o;
     for (const auto& sc : primary) {
       const RunMetrics* m = find_run(runs, sc + "/binn_ntsm");
@@ -173,7 +173,7 @@ json claims_json(const std::vector<ClaimResult>& claims) {
   json a = json::array();
   for (const auto& c : claims)
     a.push_back({{"id", c.id}, {"claim", c.claim}, {"measurement", c.measurement}, {"verdict", c.verdict},
-                 {"numbers", c.numbers}});
+                 {"numbers", c.numbers}, {"robustness", c.robustness.empty() ? json(nullptr) : json(c.robustness)}});
   return a;
 }
 

@@ -19,6 +19,9 @@ struct ClaimResult {
   std::string measurement;  // how we test it
   std::string verdict;      // "holds" | "partly" | "does not hold" | "not testable"
   std::string numbers;      // the measured values behind the verdict
+  // For claims on the control input: the verdicts under other accurate
+  // integrations ("robust: ..." or "NOT ROBUST: ..."); empty if not checked.
+  std::string robustness;
 };
 
 // Run key: "<scenario>/<config>", e.g. "straight/binn_ntsm", "circle/binn_ntsm-ndob".

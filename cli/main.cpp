@@ -92,6 +92,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   rep->add_option("--threads", ropt.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   rep->add_flag("--no-figures", no_figures, "Skip the matplotlib figures");
+  bool no_robustness = false;
+  rep->add_flag("--no-robustness", no_robustness,
+                "Skip re-checking the claims on tau (C4-C6) with RK4 at dt/2 and DP5 at rtol = atol = 1e-8");
 
   auto* mc = app.add_subcommand("montecarlo",
                                  "Run a Monte Carlo sweep (parallel, bit-reproducible, resumable); writes runs.csv, "
@@ -185,6 +188,7 @@ int main(int argc, char** argv) {
     if (rep->parsed()) {
       if (rep_t_final > 0) ropt.t_final = rep_t_final;
       ropt.figures = !no_figures;
+      ropt.robustness = !no_robustness;
       ropt.progress = usv::progress_wanted();
       const int diverged = usv::reproduce(ropt);
       std::printf("reproduce: report in %s/report.md (%d run(s) diverged; see the report)\n", ropt.out.c_str(),

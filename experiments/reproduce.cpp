@@ -13,6 +13,7 @@
 
 #include "analysis/claims.hpp"
 #include "analysis/report.hpp"
+#include "experiments/claim_robustness.hpp"
 #include "experiments/output_dir.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/run.hpp"
@@ -127,8 +128,14 @@ void write_report(const std::string& dir, const std::vector<ReproductionRun>& pl
     r.paragraph("NOTE: shortened horizon t_final = " + fmt(*opt.t_final) + " s for every run (not the paper's 100/200 s).");
   r.heading("Claims of the paper against our measurements");
   std::vector<std::vector<std::string>> rows;
-  for (const auto& c : claims) rows.push_back({c.id, c.claim, c.measurement, c.verdict, c.numbers});
-  r.table({"id", "claim", "measurement", "verdict", "numbers"}, rows);
+  for (const auto& c : claims)
+    rows.push_back({c.id, c.claim, c.measurement, c.verdict, c.numbers, c.robustness.empty() ? "—" : c.robustness});
+  r.table({"id", "claim", "measurement", "verdict", "numbers", "robust to the integrator?"}, rows);
+  r.paragraph("Claims on the control input (" + std::to_string(robustness_claim_ids().size()) +
+              " of them) are re-evaluated with RK4 at dt/2 and with Dormand-Prince 5(4) at rtol = atol = 1e-8: "
+              "tau_r of the proposed law with the printed gains is ill-conditioned (its yaw term takes sig^(1/3) of "
+              "ve', which is of order 1e-9), so positions agree to below a millimetre between accurate integrations "
+              "while tau_r may not. A verdict that changes is marked NOT ROBUST with the numbers behind it.");
   r.heading("Metrics of every run");
   rows.clear();
   const Metric shown[] = {Metric::settling_time, Metric::settling_time_velocity, Metric::rms_ep_steady,
@@ -202,7 +209,29 @@ int reproduce(const ReproduceOptions& opt) {
     diverged += typed[i].diverged ? 1 : 0;
     summary.push_back({{"scenario", plan[i].scenario}, {"config", plan[i].config}, {"metrics", metrics[i]}});
   }
-  const auto claims = evaluate_claims(by_key);
+  auto claims = evaluate_claims(by_key);
+  if (opt.robustness) {
+    const std::vector<VariantRun> variants = robustness_plan(plan);
+    std::vector<RunMetrics> vm(variants.size());
+    std::vector<std::string> verr(variants.size());
+    ProgressBar vbar("reproduce: integrator robustness", opt.progress);
+    std::atomic<int> vdone{0};
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long k = 0; k < static_cast<long>(variants.size()); ++k) {
+      try {
+        if (variants[k].skipped.empty()) vm[k] = run_in_memory(build_scenario(variants[k].spec)).metrics;
+      } catch (const std::exception& e) {
+        verr[k] = e.what();
+      }
+      const int d = ++vdone;
+#pragma omp critical(progress)
+      vbar.update(d, static_cast<double>(variants.size()));
+    }
+    vbar.finish();
+    for (std::size_t k = 0; k < variants.size(); ++k)
+      if (!verr[k].empty()) throw std::runtime_error(run_dir(plan[variants[k].plan_index]) + " (robustness): " + verr[k]);
+    assess_robustness(claims, plan, by_key, variants, vm);
+  }
   write_file_atomic(opt.out + "/summary.csv", summary_csv(plan, typed));
   write_file_atomic(opt.out + "/summary.json", summary.dump(2) + "\n");
   write_file_atomic(opt.out + "/claims.json", claims_json(claims).dump(2) + "\n");

@@ -17,6 +17,7 @@ struct ReproduceOptions {
   int threads = 0;                // 0: OpenMP default
   bool figures = true;
   bool progress = false;
+  bool robustness = true;         // re-check the claims on tau with two other integrations
 };
 
 // One run of the reproduction: a scenario variant and a controller/observer configuration.

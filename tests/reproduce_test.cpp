@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "analysis/claims.hpp"
+#include "experiments/claim_robustness.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/scenario.hpp"
 #include "test_util.hpp"
@@ -35,16 +36,40 @@ TEST(Reproduce, ShortHorizonWritesRunsSummaryClaimsFiguresAndReports) {
     const std::string run = dir + "/runs/" + r.scenario + "/" + r.config;
     EXPECT_TRUE(fs::exists(run + "/trajectory.csv")) << run;
     const json m = load_json_file(run + "/metrics.json");
-    EXPECT_DOUBLE_EQ(m["t_end"].get<double>(), m["diverged"].get<bool>() ? m["t_end"].get<double>() : 3.0);
+    if (m["diverged"].get<bool>()) {
+      // The last finite state lies at most one step (dt of that run) before the divergence.
+      const double dt = load_json_file(run + "/scenario.json")["simulation"]["dt"].get<double>();
+      const double t_div = m["diverged_time"].get<double>(), t_end = m["t_end"].get<double>();
+      EXPECT_LE(t_end, t_div) << run;
+      EXPECT_LE(t_div - t_end, dt * (1 + 1e-9)) << run;
+      EXPECT_LT(t_div, 3.0) << run;
+    } else {
+      EXPECT_DOUBLE_EQ(m["t_end"].get<double>(), 3.0) << run;
+    }
   }
   const std::string summary = slurp(dir + "/summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 29);
   const json claims = load_json_file(dir + "/claims.json");
   ASSERT_EQ(claims.size(), 9u);
+  for (const auto& c : claims) EXPECT_FALSE(c["numbers"].get<std::string>().empty()) << c["id"];
+  // C1's verdict from the written runs, by its definition: binn_ntsm settles (into the band)
+  // strictly earlier than smc; a run that never settles or diverged counts as never.
+  auto settles = [&](const std::string& key) {
+    const json mj = load_json_file(dir + "/runs/" + key + "/metrics.json");
+    const bool ok = !mj["diverged"].get<bool>() && mj["settling_time"].is_number();
+    return ok ? mj["settling_time"].get<double>() : 1e300;
+  };
+  int wins = 0;
+  for (const char* sc : {"straight", "circle"}) {
+    const double a = settles(std::string(sc) + "/binn_ntsm"), b = settles(std::string(sc) + "/smc");
+    wins += a < 1e300 && a < b;
+  }
+  EXPECT_EQ(claims[0]["id"], "C1");
+  EXPECT_EQ(claims[0]["verdict"], wins == 2 ? "holds" : wins == 1 ? "partly" : "does not hold");
+  // The claims on tau carry an integrator-robustness verdict, the others none.
   for (const auto& c : claims) {
-    const std::string v = c["verdict"];
-    EXPECT_TRUE(v == "holds" || v == "partly" || v == "does not hold" || v == "not testable") << v;
-    EXPECT_FALSE(c["numbers"].get<std::string>().empty()) << c["id"];
+    const std::string id = c["id"];
+    EXPECT_EQ(c["robustness"].is_string(), id == "C4" || id == "C5" || id == "C6") << id;
   }
   // The claims table quotes the runs' own numbers: C9 quotes the final e_p of straight/binn_ntsm.
   const json m = load_json_file(dir + "/runs/straight/binn_ntsm/metrics.json");
@@ -91,6 +116,57 @@ TEST(Claims, VerdictsFollowTheNumbers) {
   runs["straight/binn_ntsm"].diverged = true;
   claims = evaluate_claims(runs);
   EXPECT_EQ(verdict("C1"), "does not hold");
+}
+
+TEST(ClaimRobustness, AVerdictThatFlipsUnderAnotherIntegratorIsNotRobust) {
+  // Two scenarios, binn_ntsm vs smc chattering (C6): binn_ntsm is smoother in the
+  // base runs; in the dt/2 variant its tau_r chatters more on the circle.
+  std::vector<ReproductionRun> plan;
+  for (const char* sc : {"straight", "circle"})
+    for (const char* c : {"binn_ntsm", "smc"}) plan.push_back({sc, c, test::paper_scenario("paper_straight")});
+  for (auto& r : plan) r.spec["controller"] = json{{"type", r.config}};
+  RunMetricsMap base;
+  base["straight/binn_ntsm"] = metrics_with(10, 0.1, 1, 1);
+  base["straight/smc"] = metrics_with(20, 0.2, 5, 5);
+  base["circle/binn_ntsm"] = metrics_with(30, 0.5, 1, 1);
+  base["circle/smc"] = metrics_with(25, 0.6, 5, 5);
+  auto claims = evaluate_claims(base);
+  const auto variants = robustness_plan(plan);
+  ASSERT_EQ(variants.size(), 8u);  // 4 runs x 2 integrators
+  std::vector<RunMetrics> vm(variants.size());
+  for (std::size_t k = 0; k < variants.size(); ++k) {
+    const auto& r = plan[variants[k].plan_index];
+    vm[k] = base[r.scenario + "/" + r.config];
+    if (variants[k].variant == 0 && r.scenario == "circle" && r.config == "binn_ntsm")
+      vm[k][Metric::chattering_tau_r] = 9;  // now worse than smc's 5
+  }
+  // DP5 is not run for sign-switching smc.
+  for (const auto& v : variants)
+    EXPECT_EQ(v.skipped.empty(), !(v.variant == 1 && plan[v.plan_index].config == "smc"));
+  assess_robustness(claims, plan, base, variants, vm);
+  for (const auto& c : claims) {
+    if (c.id == "C6") {
+      EXPECT_EQ(c.verdict, "holds");
+      EXPECT_EQ(c.robustness.rfind("NOT ROBUST", 0), 0u) << c.robustness;
+      EXPECT_NE(c.robustness.find("RK4 dt/2: partly"), std::string::npos) << c.robustness;
+    }
+    if (c.id == "C1") {
+      EXPECT_TRUE(c.robustness.empty());
+    }
+  }
+  // Without the flip, C6 is robust under dt/2.
+  vm.assign(variants.size(), RunMetrics());
+  for (std::size_t k = 0; k < variants.size(); ++k) {
+    const auto& r = plan[variants[k].plan_index];
+    vm[k] = base[r.scenario + "/" + r.config];
+  }
+  claims = evaluate_claims(base);
+  assess_robustness(claims, plan, base, variants, vm);
+  for (const auto& c : claims) {
+    if (c.id == "C6") {
+      EXPECT_EQ(c.robustness.rfind("robust: RK4 dt/2: holds", 0), 0u) << c.robustness;
+    }
+  }
 }
 
 }  // namespace
