@@ -56,6 +56,22 @@ add_executable(usvbench cli/main.cpp)
 target_link_libraries(usvbench PRIVATE usvbench_core CLI11::CLI11)
 target_compile_options(usvbench PRIVATE ${USV_WARNINGS})
 
+# usvbench-mpi: the same commands with Monte Carlo and tuning spread over the
+# ranks of an MPI job (experiments/mpi/). Built when MPI is found; the plain
+# usvbench never links MPI.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  add_library(usvbench_mpi STATIC experiments/mpi/mpi_distributor.cpp)
+  target_link_libraries(usvbench_mpi PUBLIC usvbench_core MPI::MPI_CXX)
+  target_compile_options(usvbench_mpi PRIVATE ${USV_WARNINGS})
+  add_executable(usvbench-mpi cli/main.cpp)
+  target_compile_definitions(usvbench-mpi PRIVATE USVBENCH_MPI=1)
+  target_link_libraries(usvbench-mpi PRIVATE usvbench_mpi CLI11::CLI11)
+  target_compile_options(usvbench-mpi PRIVATE ${USV_WARNINGS})
+else()
+  message(STATUS "MPI not found: usvbench-mpi is not built (apt-get install -y libopenmpi-dev openmpi-bin)")
+endif()
+
 if(USVBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

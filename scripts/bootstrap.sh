@@ -4,6 +4,8 @@
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libnlopt-cxx-dev libbenchmark-dev
           libgtest-dev libcli11-dev python3-matplotlib python3-numpy)
+# Open MPI for usvbench-mpi (Monte Carlo and tuning over the ranks of an MPI job).
+packages+=(libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -6,3 +6,18 @@ target_compile_options(usvbench_tests PRIVATE ${USV_WARNINGS})
 target_compile_definitions(usvbench_tests PRIVATE USVBENCH_BINARY="$<TARGET_FILE:usvbench>")
 add_dependencies(usvbench_tests usvbench)
 gtest_discover_tests(usvbench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(TARGET usvbench-mpi)
+  # Run as root in CI: Open MPI refuses root without --allow-run-as-root.
+  set(USV_MPIRUN ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
+  add_executable(mpi_distributor_check mpi/mpi_distributor_check.cpp)
+  target_link_libraries(mpi_distributor_check PRIVATE usvbench_mpi)
+  foreach(n 1 2 3)
+    add_test(NAME MpiDistributor.EveryTaskOnceAndOrderedGatherOn${n}Ranks
+             COMMAND ${USV_MPIRUN} -n ${n} $<TARGET_FILE:mpi_distributor_check>)
+    set_tests_properties(MpiDistributor.EveryTaskOnceAndOrderedGatherOn${n}Ranks PROPERTIES TIMEOUT 300)
+  endforeach()
+  target_compile_definitions(usvbench_tests PRIVATE USVBENCH_MPI_BINARY="$<TARGET_FILE:usvbench-mpi>"
+                             USVBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(usvbench_tests usvbench-mpi)
+endif()
