@@ -13,6 +13,7 @@
 
 #include "analysis/claims.hpp"
 #include "analysis/report.hpp"
+#include "core/process.hpp"
 #include "experiments/output_dir.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/run.hpp"
@@ -210,9 +211,8 @@ int reproduce(const ReproduceOptions& opt) {
   std::vector<std::string> figures;
   if (opt.figures) {
     const std::string script = std::string(USVBENCH_SOURCE_DIR) + "/analysis/plot_reproduction.py";
-    const std::string cmd = std::string(USVBENCH_PYTHON) + " \"" + script + "\" \"" + opt.out + "\"";
-    if (std::system(cmd.c_str()) != 0)
-      throw std::runtime_error("figures: `" + cmd + "` failed (python3-matplotlib installed? see scripts/bootstrap.sh)");
+    run_program_checked({USVBENCH_PYTHON, script, opt.out},
+                        "figures (python3-matplotlib installed? see scripts/bootstrap.sh)");
     for (const auto& e : fs::directory_iterator(opt.out + "/figures"))
       if (e.path().extension() == ".png") figures.push_back(e.path().filename().string());
     std::sort(figures.begin(), figures.end());

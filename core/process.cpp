@@ -1,0 +1,68 @@
+#include "core/process.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+extern char** environ;
+
+namespace usv {
+
+std::string ProgramExit::describe() const {
+  if (exited) return "exit status " + std::to_string(exit_code);
+  const char* name = ::strsignal(signal);
+  return "killed by signal " + std::to_string(signal) + (name ? std::string(" (") + name + ")" : std::string());
+}
+
+std::string quote_argv(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const auto& a : argv) {
+    if (!out.empty()) out += ' ';
+    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                         "0123456789_-./=:+,@%") == std::string::npos;
+    if (plain) {
+      out += a;
+      continue;
+    }
+    out += '\'';
+    for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += '\'';
+  }
+  return out;
+}
+
+ProgramExit run_program(const std::vector<std::string>& argv) {
+  if (argv.empty() || argv[0].empty()) throw std::runtime_error("run_program: no program given");
+  std::vector<char*> args;
+  args.reserve(argv.size() + 1);
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = ::posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, args.data(), environ);
+  if (rc != 0)
+    throw std::runtime_error("cannot start `" + quote_argv(argv) + "`: " + std::strerror(rc));
+  int status = 0;
+  for (;;) {
+    if (::waitpid(pid, &status, 0) == pid) break;
+    if (errno != EINTR) throw std::runtime_error("waiting for `" + quote_argv(argv) + "`: " + std::strerror(errno));
+  }
+  ProgramExit e;
+  if (WIFEXITED(status)) {
+    e.exited = true;
+    e.exit_code = WEXITSTATUS(status);
+  } else if (WIFSIGNALED(status)) {
+    e.signal = WTERMSIG(status);
+  }
+  return e;
+}
+
+void run_program_checked(const std::vector<std::string>& argv, const std::string& what) {
+  const ProgramExit e = run_program(argv);
+  if (!e.ok()) throw std::runtime_error(what + ": `" + quote_argv(argv) + "` failed with " + e.describe());
+}
+
+}  // namespace usv
