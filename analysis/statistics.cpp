@@ -198,6 +198,91 @@ double win_rate(const std::vector<double>& a, const std::vector<double>& b) {
   return wins / static_cast<double>(a.size());
 }
 
+int compare_outcomes(const Outcome& a, const Outcome& b) {
+  if (a.cls != b.cls) return a.cls < b.cls ? -1 : 1;
+  if (a.cls != OutcomeClass::finite) return 0;
+  return a.value < b.value ? -1 : (b.value < a.value ? 1 : 0);
+}
+
+const char* outcome_class_name(OutcomeClass c) {
+  switch (c) {
+    case OutcomeClass::finite: return "finite";
+    case OutcomeClass::never: return "never";
+    case OutcomeClass::diverged: return "diverged";
+  }
+  return "?";
+}
+
+std::optional<Outcome> outcome_percentile(std::vector<Outcome> x, double p) {
+  if (!(p >= 0.0 && p <= 100.0)) throw std::invalid_argument("outcome_percentile: p must be in [0, 100]");
+  if (x.empty()) return std::nullopt;
+  std::sort(x.begin(), x.end(), [](const Outcome& a, const Outcome& b) { return compare_outcomes(a, b) < 0; });
+  const std::size_t n = x.size();
+  const double h = static_cast<double>(n - 1) * (p / 100.0);
+  const double jf = std::floor(h);
+  const auto j = static_cast<std::size_t>(jf);
+  const double g = h - jf;
+  if (j + 1 >= n || g == 0.0) return x[j];
+  const Outcome& lo = x[j];
+  const Outcome& hi = x[j + 1];
+  if (hi.cls != OutcomeClass::finite) return hi;  // sorted: hi is the worse one
+  return Outcome::finite(lo.value + g * (hi.value - lo.value));
+}
+
+std::vector<double> outcome_differences(const std::vector<Outcome>& a, const std::vector<Outcome>& b) {
+  if (a.size() != b.size())
+    throw std::invalid_argument("outcome_differences: samples differ in length (" + std::to_string(a.size()) +
+                                " vs " + std::to_string(b.size()) + ")");
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> d(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].cls == OutcomeClass::finite && b[i].cls == OutcomeClass::finite) d[i] = a[i].value - b[i].value;
+    else if (a[i].cls == b[i].cls) d[i] = 0.0;
+    else d[i] = a[i].cls > b[i].cls ? inf : -inf;
+  }
+  return d;
+}
+
+double outcome_win_rate(const std::vector<Outcome>& a, const std::vector<Outcome>& b) {
+  if (a.size() != b.size())
+    throw std::invalid_argument("outcome_win_rate: samples differ in length (" + std::to_string(a.size()) + " vs " +
+                                std::to_string(b.size()) + ")");
+  if (a.empty()) return kNaN;
+  double wins = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const int c = compare_outcomes(a[i], b[i]);
+    wins += c < 0 ? 1.0 : (c == 0 ? 0.5 : 0.0);
+  }
+  return wins / static_cast<double>(a.size());
+}
+
+Interval wilson_interval(long k, long n, double z) {
+  if (n < 0 || k < 0 || k > n) throw std::invalid_argument("wilson_interval: need 0 <= k <= n");
+  if (!(z > 0)) throw std::invalid_argument("wilson_interval: z must be > 0");
+  if (n == 0) return {0.0, 1.0};
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double denom = 1.0 + z2 / nn;
+  const double centre = (p + z2 / (2 * nn)) / denom;
+  const double half = z / denom * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::vector<double> holm_adjust(const std::vector<double>& p) {
+  const std::size_t m = p.size();
+  for (double v : p)
+    if (std::isnan(v)) throw std::invalid_argument("holm_adjust: NaN p-value");
+  std::vector<std::size_t> idx(m);
+  for (std::size_t i = 0; i < m; ++i) idx[i] = i;
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> out(m);
+  double running = 0;
+  for (std::size_t r = 0; r < m; ++r) {
+    running = std::max(running, std::min(1.0, static_cast<double>(m - r) * p[idx[r]]));
+    out[idx[r]] = running;
+  }
+  return out;
+}
+
 EmpiricalCdf::EmpiricalCdf(std::vector<double> x) : sorted_(std::move(x)) {
   for (double v : sorted_)
     if (std::isnan(v)) throw std::invalid_argument("EmpiricalCdf: NaN in the sample");

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -111,6 +113,65 @@ double wilcoxon_exact_cdf(int n, double w);
 // Fraction of pairs with a_i < b_i, ties (a_i == b_i) counting 1/2: for
 // "lower is better" metrics, the fraction of runs in which a beats b. NaN if empty.
 double win_rate(const std::vector<double>& a, const std::vector<double>& b);
+
+// ---- Every run counts: outcomes ordered finite < never < diverged ----------
+//
+// A sweep run's metric is an Outcome: a finite value, "never" (the event did
+// not happen, e.g. never settled: the value is censored at +infinity), or
+// "diverged" (the run failed: worse than any finished run). Rank statistics
+// use the total order
+//     finite values (by value) < never < diverged,
+// with ties within the class "never" and within the class "diverged".
+enum class OutcomeClass { finite = 0, never = 1, diverged = 2 };
+struct Outcome {
+  OutcomeClass cls = OutcomeClass::finite;
+  double value = 0;  // meaningful for finite only (+inf otherwise)
+  static Outcome finite(double v) { return {OutcomeClass::finite, v}; }
+  static Outcome never() { return {OutcomeClass::never, std::numeric_limits<double>::infinity()}; }
+  static Outcome diverged() { return {OutcomeClass::diverged, std::numeric_limits<double>::infinity()}; }
+};
+// -1, 0, +1 as a is better than, tied with, worse than b (lower is better).
+int compare_outcomes(const Outcome& a, const Outcome& b);
+const char* outcome_class_name(OutcomeClass c);  // "finite", "never", "diverged"
+
+// Percentile p (type 7 as above) of outcomes sorted by the order above. Where
+// the interpolation involves a non-finite neighbour, the result is that
+// neighbour's class: x_(j) when h = j exactly, otherwise the worse of
+// x_(j), x_(j+1) if either is non-finite (a finite value interpolated towards
+// +infinity is +infinity). std::nullopt for an empty sample.
+std::optional<Outcome> outcome_percentile(std::vector<Outcome> x, double p);
+
+// Paired differences under the order: both finite: a_i - b_i; different
+// classes: +inf if a is worse, -inf if a is better (a magnitude above every
+// finite difference; all such pairs tie in |d|); the same non-finite class: 0
+// (a tie, dropped by the Wilcoxon test). Feed to wilcoxon_signed_rank.
+std::vector<double> outcome_differences(const std::vector<Outcome>& a, const std::vector<Outcome>& b);
+// Fraction of pairs in which a is better than b under the order, ties 1/2. NaN if empty.
+double outcome_win_rate(const std::vector<Outcome>& a, const std::vector<Outcome>& b);
+
+// ---- Binomial proportions and multiple comparisons --------------------------
+
+// z of the two-sided 95 % normal interval, Phi^-1(0.975).
+inline constexpr double kZ95 = 1.959963984540054;
+
+// Wilson score interval (Wilson 1927; Brown, Cai & DasGupta 2001) of a
+// proportion k/n: with p = k/n,
+//   centre = (p + z^2/(2n)) / (1 + z^2/n),
+//   half   = z / (1 + z^2/n) * sqrt(p (1 - p)/n + z^2/(4 n^2)),
+// [centre - half, centre + half] clipped to [0, 1]. n = 0: [0, 1].
+// Throws std::invalid_argument unless 0 <= k <= n and z > 0.
+struct Interval {
+  double lower = 0, upper = 1;
+};
+Interval wilson_interval(long k, long n, double z = kZ95);
+
+// Holm's step-down Bonferroni adjustment (Holm 1979) of a family of m
+// p-values: sort ascending p_(1) <= ... <= p_(m), adjusted
+//   p~_(i) = max_{j <= i} min(1, (m - j + 1) p_(j)),
+// returned in the input order. Rejecting p~ <= alpha controls the family-wise
+// error rate at alpha. Ties keep their input order. NaN entries throw
+// std::invalid_argument (leave untested members out of the family).
+std::vector<double> holm_adjust(const std::vector<double>& p);
 
 // Empirical CDF F(t) = #{x_i <= t} / n (right-continuous step function).
 class EmpiricalCdf {
