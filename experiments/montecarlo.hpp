@@ -1,8 +1,9 @@
-// `usvbench montecarlo`: runs a sweep in parallel (OpenMP over runs), appends
-// one row per (run, configuration) to a journal as runs finish (flushed), and
-// finalises runs.csv (sorted), summary statistics, paired comparisons, figures
-// and a report. Interrupted sweeps resume; shards merge into the same files a
-// single process writes.
+// `usvbench montecarlo`: runs a sweep in parallel (experiments/run_engine.hpp),
+// appends one row per (run, configuration) to a journal as runs finish
+// (experiments/journal.hpp), and finalises runs.csv (sorted), summary
+// statistics and paired comparisons (analysis/sweep_summary.hpp), figures and
+// a report (analysis/sweep_report.hpp). Interrupted sweeps resume; shards
+// merge into the same files a single process writes.
 #pragma once
 
 #include <optional>
@@ -19,7 +20,7 @@ struct MonteCarloOptions {
   std::optional<long> runs;
   std::optional<std::uint64_t> seed;
   std::optional<int> keep;
-  int threads = 0;        // 0: OpenMP default
+  int threads = 0;        // 0: OpenMP default; else 1..kMaxThreads (1024), otherwise InputError
   bool resume = false;
   long shard_k = 1, shard_n = 1;  // this process runs i with i % n == k - 1
   bool progress = false;

@@ -110,6 +110,13 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
     cr.finish();
     s.configs.push_back(cfg);
   }
+  if (const json* st = rd.find("statistics")) {
+    if (!st->is_object()) throw InputError("statistics: must be an object {\"bootstrap\": {...}}");
+    ParamReader sr(*st, "statistics");
+    if (const json* b = sr.find("bootstrap"))
+      s.bootstrap = read_params<stats::BootstrapParams>(*b, "statistics.bootstrap", /*has_type_key=*/false);
+    sr.finish();
+  }
   if (const json* vars = rd.find("variables")) {
     if (!vars->is_array()) throw InputError("variables: must be an array");
     for (std::size_t i = 0; i < vars->size(); ++i)

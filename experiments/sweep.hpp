@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/statistics.hpp"
 #include "core/params.hpp"
 
 namespace usv {
@@ -36,6 +37,9 @@ struct Sweep {
   long runs = 100;
   std::uint64_t seed = 1;
   int keep = 0;                      // full trajectories for runs 0..keep-1
+  // "statistics": {"bootstrap": {"resamples": 2000, "level": 0.95}}: the
+  // bootstrap of the mean and of the mean paired difference (sweep_summary.hpp).
+  stats::BootstrapParams bootstrap;
   json source;                       // the sweep as loaded, paths inlined: enough to repeat it
 };
 
@@ -44,7 +48,10 @@ struct Sweep {
 Sweep load_sweep(const std::string& path);
 Sweep sweep_from_json(const json& j, const std::string& base_dir);
 
-// The seed of run i: SplitMix-style derivation from (master seed, i).
+// The seed of run i: rng::derive_seed(master, "montecarlo-run", i), i.e. with
+// SplitMix64's finaliser mix64, G = 0x9e3779b97f4a7c15, C = 0x632be59bd9b4e019
+// and h = FNV-1a-64("montecarlo-run"):
+//   run_seed = mix64(mix64(master + G) ^ mix64((h + i) G + C))   (mod 2^64).
 std::uint64_t run_seed(std::uint64_t master, long run);
 
 struct RunDraw {

@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
 #include <fstream>
 #include <sstream>
 
 #include <unistd.h>
 
 #include "experiments/montecarlo.hpp"
+#include "experiments/run_engine.hpp"
 #include "experiments/scenario.hpp"
 #include "test_util.hpp"
 
@@ -58,8 +60,9 @@ TEST(MonteCarlo, SameSeedGivesTheSameBytesAtOneAndTwoThreads) {
   EXPECT_EQ(ra.tasks_total, 12);
   const std::string csv = slurp(a + "/runs.csv");
   EXPECT_EQ(csv, slurp(b + "/runs.csv"));
-  EXPECT_EQ(slurp(a + "/summary.json"), slurp(b + "/summary.json"));
-  EXPECT_EQ(slurp(a + "/paired.csv"), slurp(b + "/paired.csv"));
+  for (const char* f : {"summary.json", "summary.csv", "paired.json", "paired.csv"})
+    EXPECT_EQ(slurp(a + "/" + f), slurp(b + "/" + f)) << f;
+  EXPECT_NE(slurp(a + "/paired.csv").find("wilcoxon_p_holm"), std::string::npos);
   // 12 rows + header, sorted by run then configuration.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 13);
   EXPECT_NE(csv.find("\n0,binn_ntsm,"), std::string::npos);
@@ -115,10 +118,93 @@ TEST(MonteCarlo, ShardsMergeIntoTheSameFilesAsOneProcess) {
     EXPECT_EQ(slurp(merged + "/" + f), slurp(full + "/" + f)) << f;
 }
 
-TEST(MonteCarlo, RunSeedIsAPureFunctionOfMasterSeedAndIndex) {
-  EXPECT_EQ(run_seed(7, 3), run_seed(7, 3));
-  EXPECT_NE(run_seed(7, 3), run_seed(7, 4));
-  EXPECT_NE(run_seed(7, 3), run_seed(8, 3));
+// The documented derivation (sweep.hpp), written out here from its definition
+// and not from core/random.hpp: SplitMix64's finaliser, FNV-1a 64 of the
+// stream name, run_seed(m, i) = mix(mix(m + G) ^ mix((fnv("montecarlo-run") + i) G + C)).
+std::uint64_t ref_mix(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+std::uint64_t ref_run_seed(std::uint64_t master, std::uint64_t run) {
+  const std::uint64_t G = 0x9e3779b97f4a7c15ULL, C = 0x632be59bd9b4e019ULL;
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a offset basis
+  for (const char* p = "montecarlo-run"; *p; ++p) h = (h ^ static_cast<unsigned char>(*p)) * 0x100000001b3ULL;
+  return ref_mix(ref_mix(master + G) ^ ref_mix((h + run) * G + C));
+}
+
+TEST(MonteCarlo, RunSeedsFollowTheDocumentedSplitMix64Derivation) {
+  // The finaliser is SplitMix64's: its first output from state 0 is Vigna's
+  // published 0xe220a8397b1dcdaf (splitmix64.c).
+  EXPECT_EQ(ref_mix(0x9e3779b97f4a7c15ULL), 0xe220a8397b1dcdafULL);
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t master : {0ULL, 1ULL, 7ULL, 0xffffffffffffffffULL})
+    for (long i = 0; i < 200; ++i) {
+      const std::uint64_t s = run_seed(master, i);
+      EXPECT_EQ(s, ref_run_seed(master, static_cast<std::uint64_t>(i))) << master << " " << i;
+      seen.insert(s);
+    }
+  EXPECT_EQ(seen.size(), 800u);  // distinct across runs and master seeds
+  // and the seed lands in runs.csv and in the scenario of the run
+  const Sweep s = load_sweep(small_sweep_file());
+  EXPECT_EQ(draw_run(s, 3).seed, ref_run_seed(s.seed, 3));
+  EXPECT_EQ(draw_run(s, 3).scenario["simulation"]["seed"].get<std::uint64_t>(), ref_run_seed(s.seed, 3));
+}
+
+// The figure step starts python with an argument vector: an output folder
+// whose name a shell would execute (quotes, spaces, $(...), `...`, a newline)
+// is only a name. Before, `montecarlo --out 'x$(touch /tmp/pwned)'` ran touch.
+TEST(MonteCarlo, FigureStepDoesNotPassTheOutputFolderThroughAShell) {
+  json s = load_json_file(small_sweep_file());
+  s["runs"] = 2;
+  const std::string root = fresh_dir("inject");
+  fs::create_directories(root);
+  const std::string sweep = root + "/sweep.json";
+  std::ofstream(sweep) << s.dump(2);
+  const std::string marker = root + "/pwned";
+  const std::string out = root + "/a \"b\" 'c' $(touch " + marker + ") `touch " + marker + "2`\nd; touch " + marker + "3";
+  auto o = options(sweep, out, 2);
+  o.figures = true;
+  const auto r = montecarlo(o);
+  EXPECT_TRUE(r.finalized);
+  EXPECT_FALSE(fs::exists(marker));
+  EXPECT_FALSE(fs::exists(marker + "2"));
+  EXPECT_FALSE(fs::exists(marker + "3"));
+  EXPECT_TRUE(fs::exists(out + "/figures/boxplots.png"));
+  EXPECT_TRUE(fs::exists(out + "/figures/ecdf.png"));
+  EXPECT_NE(slurp(out + "/report.md").find("figures/ecdf.png"), std::string::npos);
+}
+
+TEST(MonteCarlo, ThreadCountIsValidated) {
+  const std::string sweep = small_sweep_file();
+  for (int bad : {-1, kMaxThreads + 1}) {
+    const std::string dir = fresh_dir("threads" + std::to_string(bad));
+    EXPECT_THROW(montecarlo(options(sweep, dir, bad)), InputError) << bad;
+    EXPECT_FALSE(fs::exists(dir + "/runs.journal.csv")) << "nothing written for a bad --threads";
+  }
+}
+
+TEST(MonteCarlo, StatisticsOptionsOfTheSweepFile) {
+  json s = load_json_file(test::source_path("sweeps/paper_straight_mc.json"));
+  s["statistics"] = {{"bootstrap", {{"resamples", 500}, {"level", 0.9}}}};
+  const Sweep sw = sweep_from_json(s, test::source_path("sweeps"));
+  EXPECT_EQ(sw.bootstrap.resamples, 500);
+  EXPECT_EQ(sw.bootstrap.level, 0.9);
+  auto expect_error = [&](const json& st, const std::string& needle) {
+    json t = s;
+    t["statistics"] = st;
+    try {
+      sweep_from_json(t, test::source_path("sweeps"));
+      ADD_FAILURE() << "no error for " << needle;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error({{"bootstrap", {{"resamples", 0}}}}, "statistics.bootstrap.resamples");
+  expect_error({{"bootstrap", {{"level", 1.0}}}}, "statistics.bootstrap.level");
+  expect_error({{"bootstrap", {{"samples", 10}}}}, "statistics.bootstrap.samples");
+  expect_error({{"bootstrapp", json::object()}}, "statistics.bootstrapp");
+  expect_error(json::array(), "statistics");
 }
 
 TEST(MonteCarlo, EveryConfigurationOfARunSeesTheSameDraws) {

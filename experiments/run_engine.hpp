@@ -1,0 +1,68 @@
+// The run engine: runs n independent tasks (indices 0..n-1) on OpenMP threads
+// and collects their results. Shared by `montecarlo` (and meant for `tune`,
+// `compare` and a later MPI engine, which only need another scheduler with the
+// same contract):
+//   * scheduling: OpenMP `schedule(dynamic, 1)`: a free thread takes the next
+//     index, so long and short runs balance;
+//   * a task is a pure function of its index (its seed derives from the index),
+//     so every result is the same bits whatever the thread count and order;
+//   * consume(i, result), if given, is called once per finished task, in
+//     completion order, under one lock (one caller at a time): the place for a
+//     journal writer and a progress bar;
+//   * the returned vector holds the results ORDERED by index;
+//   * an exception in a task does not stop the others; after all tasks ran,
+//     the exception of the lowest failing index is rethrown (its type kept),
+//     and the failed indices have no result and no consume() call.
+#pragma once
+
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace usv {
+
+// The largest accepted --threads.
+constexpr int kMaxThreads = 1024;
+
+// The thread count to use: `requested` in [1, kMaxThreads], or 0 for the OpenMP
+// default (all cores, or OMP_NUM_THREADS). Anything else throws InputError
+// naming --threads.
+int resolve_threads(int requested);
+
+// Runs body(i) for i in [0, n) on resolve_threads(threads) OpenMP threads
+// (dynamic schedule, chunk 1). body must not throw (run_tasks wraps it).
+void parallel_for_dynamic(long n, int threads, const std::function<void(long)>& body);
+
+template <class Result>
+std::vector<Result> run_tasks(long n, int threads, const std::function<Result(long)>& task,
+                              const std::function<void(long, const Result&)>& consume = {}) {
+  std::vector<std::optional<Result>> slots(static_cast<std::size_t>(n > 0 ? n : 0));
+  std::vector<std::pair<long, std::exception_ptr>> errors;
+  std::mutex lock;
+  parallel_for_dynamic(n, threads, [&](long i) {
+    try {
+      Result r = task(i);
+      std::lock_guard<std::mutex> g(lock);
+      if (consume) consume(i, r);
+      slots[static_cast<std::size_t>(i)] = std::move(r);
+    } catch (...) {
+      std::lock_guard<std::mutex> g(lock);
+      errors.emplace_back(i, std::current_exception());
+    }
+  });
+  if (!errors.empty()) {
+    auto first = errors.front();
+    for (const auto& e : errors)
+      if (e.first < first.first) first = e;
+    std::rethrow_exception(first.second);
+  }
+  std::vector<Result> out;
+  out.reserve(slots.size());
+  for (auto& s : slots) out.push_back(std::move(*s));
+  return out;
+}
+
+}  // namespace usv
