@@ -205,12 +205,8 @@ int compare_outcomes(const Outcome& a, const Outcome& b) {
 }
 
 const char* outcome_class_name(OutcomeClass c) {
-  switch (c) {
-    case OutcomeClass::finite: return "finite";
-    case OutcomeClass::never: return "never";
-    case OutcomeClass::diverged: return "diverged";
-  }
-  return "?";
+  static const char* const names[] = {"finite", "never", "diverged"};
+  return names[static_cast<int>(c)];
 }
 
 std::optional<Outcome> outcome_percentile(std::vector<Outcome> x, double p) {
@@ -230,9 +226,7 @@ std::optional<Outcome> outcome_percentile(std::vector<Outcome> x, double p) {
 }
 
 std::vector<double> outcome_differences(const std::vector<Outcome>& a, const std::vector<Outcome>& b) {
-  if (a.size() != b.size())
-    throw std::invalid_argument("outcome_differences: samples differ in length (" + std::to_string(a.size()) +
-                                " vs " + std::to_string(b.size()) + ")");
+  if (a.size() != b.size()) throw std::invalid_argument("outcome_differences: samples differ in length");
   constexpr double inf = std::numeric_limits<double>::infinity();
   std::vector<double> d(a.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -244,15 +238,10 @@ std::vector<double> outcome_differences(const std::vector<Outcome>& a, const std
 }
 
 double outcome_win_rate(const std::vector<Outcome>& a, const std::vector<Outcome>& b) {
-  if (a.size() != b.size())
-    throw std::invalid_argument("outcome_win_rate: samples differ in length (" + std::to_string(a.size()) + " vs " +
-                                std::to_string(b.size()) + ")");
+  if (a.size() != b.size()) throw std::invalid_argument("outcome_win_rate: samples differ in length");
   if (a.empty()) return kNaN;
   double wins = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const int c = compare_outcomes(a[i], b[i]);
-    wins += c < 0 ? 1.0 : (c == 0 ? 0.5 : 0.0);
-  }
+  for (std::size_t i = 0; i < a.size(); ++i) wins += 0.5 * (1 - compare_outcomes(a[i], b[i]));
   return wins / static_cast<double>(a.size());
 }
 

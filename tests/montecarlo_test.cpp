@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "analysis/metric_schema.hpp"
 #include "experiments/montecarlo.hpp"
 #include "experiments/run_engine.hpp"
 #include "experiments/scenario.hpp"
@@ -233,7 +234,7 @@ TEST(MonteCarlo, ReplayOfOneRunReproducesItsMetricsRow) {
   const auto pos = csv.find("\n4,smc,");
   ASSERT_NE(pos, std::string::npos);
   const std::string row = csv.substr(pos + 1, csv.find('\n', pos + 1) - pos - 1);
-  EXPECT_NE(row.find(format_number(m["iae"].get<double>())), std::string::npos) << row;
+  EXPECT_NE(row.find(format_number(m[metric_name(Metric::iae)].get<double>())), std::string::npos) << row;
 }
 
 TEST(MonteCarlo, BadSweepFilesNameTheKey) {

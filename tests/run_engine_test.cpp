@@ -126,7 +126,7 @@ TEST(Journal, AMalformedFieldNamesFileLineAndColumn) {
   };
   std::string l = row.line;
   const std::string iae = format_number(2.5);
-  expect_error(l.replace(l.find("," + iae + ","), iae.size() + 2, ",2.5x,"), "column iae");
+  expect_error(l.replace(l.find("," + iae + ","), iae.size() + 2, ",2.5x,"), std::string("column ") + metric_name(Metric::iae));
   expect_error("0,binn_ntsm", "fields");
   l = row.line;
   expect_error(l.replace(l.find(",ok,"), 4, ",fine,"), "column status");

@@ -154,14 +154,14 @@ TEST(SweepSummary, DivergenceRateFamilyAndBootstrapStreams) {
   EXPECT_LE(*std::min_element(adj.begin(), adj.end()), 3 * *std::min_element(raw.begin(), raw.end()) + 1e-15);
   // The documented bootstrap stream: derive_seed(master, "bootstrap/<config>/<metric>").
   const auto ci = stats::bootstrap_mean_ci({1, 1, 1, 1, 1}, kB.resamples, kB.level,
-                                           rng::derive_seed(42, "bootstrap/fragile/iae"));
+                                           rng::derive_seed(42, (std::string("bootstrap/fragile/") + metric_name(Metric::iae)).c_str()));
   EXPECT_EQ(metric(s, 1, Metric::iae).mean_ci.lower, ci.lower);
   std::vector<RunRecord> noisy;
   for (long i = 0; i < 20; ++i) noisy.push_back(ok(i, 0, 1.0 + 0.37 * ((i * 7) % 11), 1.0));
   const SweepSummary a = summarise_sweep({"x"}, 42, kB, noisy);
   std::vector<double> v;
   for (const auto& r : noisy) v.push_back(r.metrics[Metric::iae]);
-  const auto ref = stats::bootstrap_mean_ci(v, kB.resamples, kB.level, rng::derive_seed(42, "bootstrap/x/iae"));
+  const auto ref = stats::bootstrap_mean_ci(v, kB.resamples, kB.level, rng::derive_seed(42, (std::string("bootstrap/x/") + metric_name(Metric::iae)).c_str()));
   EXPECT_EQ(metric(a, 0, Metric::iae).mean_ci.lower, ref.lower);
   EXPECT_EQ(metric(a, 0, Metric::iae).mean_ci.upper, ref.upper);
   EXPECT_NE(metric(summarise_sweep({"x"}, 43, kB, noisy), 0, Metric::iae).mean_ci.lower, ref.lower);
