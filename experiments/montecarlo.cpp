@@ -93,8 +93,8 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   for (const auto& r : rows) done.insert({r.record.run, r.record.config});
   std::vector<std::pair<long, std::size_t>> todo;
   long total = 0;
-  for (long i = opt.shard_k - 1; i < s.runs; i += opt.shard_n)
-    for (std::size_t c = 0; c < s.configs.size(); ++c) {
+  for (long i = 0; i < s.runs; ++i)
+    for (std::size_t c = 0; c < s.configs.size() && shard.holds(i); ++c) {
       ++total;
       if (!done.count({i, c})) todo.push_back({i, c});
     }
