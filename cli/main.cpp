@@ -60,7 +60,11 @@ int cmd_simulate(const std::string& scenario_path, const std::string& out, const
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// usvbench-mpi compiles this file with the entry point renamed (experiments/mpi/mpi_main.cpp).
+#ifndef USVBENCH_CLI_MAIN
+#define USVBENCH_CLI_MAIN main
+#endif
+int USVBENCH_CLI_MAIN(int argc, char** argv) {
   CLI::App app{"usvbench: trajectory-tracking control of underactuated surface vessels"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "usvbench 0.1.0");

@@ -18,6 +18,7 @@
 #include "experiments/progress.hpp"
 #include "experiments/run.hpp"
 #include "experiments/run_engine.hpp"
+#include "experiments/task_distributor.hpp"
 
 namespace usv {
 
@@ -88,7 +89,13 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   shard.validate();
   resolve_threads(opt.threads);  // bad --threads fails before anything is written
 
-  std::vector<JournalRow> rows = open_journal(opt.out, s, shard, opt.resume);
+  // Under MPI only the writer (rank 0) touches the folder; the other ranks read
+  // the journal it prepared, so that every rank derives the same task list.
+  TaskDistributor& dist = task_distributor(opt.threads);
+  std::vector<JournalRow> rows;
+  if (dist.is_writer()) rows = open_journal(opt.out, s, shard, opt.resume);
+  dist.barrier();
+  if (!dist.is_writer()) rows = read_journal(opt.out + "/" + kJournalFile, s);
   std::set<std::pair<long, std::size_t>> done;
   for (const auto& r : rows) done.insert({r.record.run, r.record.config});
   std::vector<std::pair<long, std::size_t>> todo;
@@ -101,15 +108,28 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   const long limit = opt.max_tasks >= 0 ? std::min<long>(opt.max_tasks, static_cast<long>(todo.size()))
                                         : static_cast<long>(todo.size());
 
-  JournalAppender journal(opt.out + "/" + kJournalFile);
-  ProgressBar bar("montecarlo", opt.progress);
+  std::optional<JournalAppender> journal;
+  if (dist.is_writer()) journal.emplace(opt.out + "/" + kJournalFile);
+  ProgressBar bar("montecarlo", opt.progress && dist.is_writer());
   long finished = 0;
-  std::vector<JournalRow> fresh = run_tasks<JournalRow>(
-      limit, opt.threads, [&](long t) { return run_task(s, opt.out, todo[t].first, todo[t].second); },
-      [&](long, const JournalRow& row) {  // one at a time: the journal writer
-        journal.append(row);
-        bar.update(static_cast<double>(++finished), static_cast<double>(limit));
-      });
+  std::vector<JournalRow> fresh;
+  auto task = [&](long t) { return run_task(s, opt.out, todo[t].first, todo[t].second); };
+  auto record = [&](const JournalRow& row) {  // one at a time: the journal writer
+    journal->append(row);
+    bar.update(static_cast<double>(++finished), static_cast<double>(limit));
+  };
+  if (dist.processes() == 1) {
+    fresh = run_tasks<JournalRow>(limit, opt.threads, task, [&](long, const JournalRow& row) { record(row); });
+  } else {
+    // Between processes a row travels as its journal line and is parsed back
+    // exactly (shortest round-trip numbers), so the files equal one process's.
+    const std::string header = journal_header(s) + "\n";
+    dist.run(limit, [&](long t) { return task(t).line; },
+             [&](long, std::string&& line) {
+               fresh.push_back(std::move(parse_journal(header + line + "\n", "row from a worker rank", s).front()));
+               record(fresh.back());
+             });
+  }
   bar.finish();
 
   MonteCarloResult res;
@@ -118,7 +138,10 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   rows.insert(rows.end(), std::make_move_iterator(fresh.begin()), std::make_move_iterator(fresh.end()));
   sort_unique(rows);
   res.tasks_done = static_cast<long>(rows.size());
-  if (res.tasks_done == total) {
+  if (!dist.is_writer()) {  // a worker rank holds no rows; the writer finalises
+    res.tasks_done = static_cast<long>(done.size()) + limit;
+    res.finalized = res.tasks_done == total;
+  } else if (res.tasks_done == total) {
     res.diverged = finalize(opt.out, s, rows, opt.figures);
     res.finalized = true;
   }

@@ -1,42 +1,16 @@
 #include "experiments/task_distributor.hpp"
 
-#include <exception>
-#include <mutex>
-
-#include <omp.h>
+#include "experiments/run_engine.hpp"
 
 namespace usv {
 
 void LocalDistributor::run(long n, const Compute& compute, const Consume& consume) {
-  std::mutex lock;
-  std::exception_ptr error;
-  const int nt = threads_ > 0 ? threads_ : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-  for (long i = 0; i < n; ++i) {
-    std::string payload;
-    try {
-      payload = compute(i);
-    } catch (...) {
-      std::lock_guard<std::mutex> g(lock);
-      if (!error) error = std::current_exception();
-      continue;
-    }
-    std::lock_guard<std::mutex> g(lock);
-    if (!error) {
-      try {
-        consume(i, std::move(payload));
-      } catch (...) {
-        error = std::current_exception();
-      }
-    }
-  }
-  if (error) std::rethrow_exception(error);
+  // The run engine's scheduling and error rules (lowest failing index rethrown).
+  run_tasks<std::string>(n, threads_, compute, [&consume](long i, const std::string& p) { consume(i, std::string(p)); });
 }
 
 std::vector<std::string> LocalDistributor::map_all(long n, const Compute& compute) {
-  std::vector<std::string> out(static_cast<std::size_t>(n));
-  run(n, compute, [&out](long i, std::string&& p) { out[static_cast<std::size_t>(i)] = std::move(p); });
-  return out;
+  return run_tasks<std::string>(n, threads_, compute);
 }
 
 namespace {

@@ -31,6 +31,8 @@ class TaskDistributor {
   virtual int processes() const = 0;
   // OpenMP threads per process (0: the OpenMP default).
   virtual void set_threads(int threads) = 0;
+  // Waits until every process arrived here (the writer prepared the folder).
+  virtual void barrier() {}
 };
 
 // OpenMP threads of this process (threads = 0: the OpenMP default).

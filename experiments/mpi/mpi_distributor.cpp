@@ -56,9 +56,10 @@ std::vector<Item> unpack(const char* p, std::size_t n) {
   return out;
 }
 
+int g_diagnostic_fd = 2;
+
 [[noreturn]] void abort_job(const std::string& what) {
-  std::fprintf(stderr, "usvbench-mpi: %s; ending the job\n", what.c_str());
-  std::fflush(stderr);
+  dprintf(g_diagnostic_fd, "usvbench-mpi: %s; ending the job\n", what.c_str());
   MPI_Abort(MPI_COMM_WORLD, 1);
   std::abort();
 }
@@ -99,10 +100,16 @@ std::vector<Item> compute_block(LocalDistributor& local, long start, long count,
 
 }  // namespace
 
+void set_mpi_diagnostic_fd(int fd) {
+  if (fd >= 0) g_diagnostic_fd = fd;
+}
+
 MpiDistributor::MpiDistributor() {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
 }
+
+void MpiDistributor::barrier() { MPI_Barrier(MPI_COMM_WORLD); }
 
 void MpiDistributor::run(long n, const Compute& compute, const Consume& consume) {
   idle_seconds_ = 0;

@@ -16,6 +16,10 @@
 
 namespace usv {
 
+// Where this rank writes its fatal messages (a worker's stderr is discarded by
+// mpi_main; it keeps a duplicate of the original descriptor for these).
+void set_mpi_diagnostic_fd(int fd);
+
 class MpiDistributor final : public TaskDistributor {
  public:
   MpiDistributor();  // after MPI_Init_thread
@@ -24,6 +28,7 @@ class MpiDistributor final : public TaskDistributor {
   bool is_writer() const override { return rank_ == 0; }
   int processes() const override { return size_; }
   void set_threads(int threads) override { local_.set_threads(threads); }
+  void barrier() override;
   int rank() const { return rank_; }
 
   // Idle time of this rank in the last run() (waiting for work), s.
