@@ -13,6 +13,7 @@
 #include "experiments/progress.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
+#include "experiments/tune.hpp"
 #include "observers/observer.hpp"
 #include "references/reference.hpp"
 
@@ -125,6 +126,28 @@ int main(int argc, char** argv) {
   merge->add_option("--out,-o", merge_out, "Output folder")->required();
   merge->add_flag("--no-figures", merge_no_figures, "Skip the matplotlib figures");
 
+  auto* tn = app.add_subcommand("tune",
+                                 "Tune controller gains with NLopt over training scenarios/draws (resumable); writes "
+                                 "best.json, history.csv, summary.json, figures/, report.md/html (docs/tuning.md)");
+  std::string tune_file;
+  usv::TuneOptions topt;
+  long tune_budget = 0;
+  long long tune_seed = -1;
+  bool tune_no_figures = false;
+  std::vector<std::string> tune_sets;
+  tn->add_option("tune", tune_file, "Tune file (JSON, docs/tuning.md)")->required();
+  tn->add_option("--out,-o", topt.out, "Output folder")->required();
+  tn->add_option("--budget", tune_budget, "Evaluations (overrides optimizer.budget)")->check(CLI::PositiveNumber);
+  tn->add_option("--threads", topt.threads, "Worker threads over the draws of one evaluation (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  tn->add_option("--seed", tune_seed, "NLopt seed (overrides optimizer.seed)")->check(CLI::NonNegativeNumber);
+  tn->add_flag("--resume", topt.resume, "Replay DIR/tune.journal.csv and continue where it stopped");
+  tn->add_option("--set", tune_sets, "Override a key of the base scenario: dotted.path=value (repeatable)")
+      ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  tn->add_option("--stop-after", topt.stop_after, "Stop after this many evaluations in total (tests --resume)")
+      ->check(CLI::PositiveNumber);
+  tn->add_flag("--no-figures", tune_no_figures, "Skip the tracks and matplotlib figures");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -175,6 +198,27 @@ int main(int argc, char** argv) {
       }
       std::printf("montecarlo: %ld tasks (%ld run now, %.2f runs/s, %.1f s), %ld diverged; report in %s/report.md\n",
                   r.tasks_total, r.tasks_run, rate, r.wall_seconds, r.diverged, mopt.out.c_str());
+      return kExitOk;
+    }
+    if (tn->parsed()) {
+      usv::TuneSpec spec = usv::load_tune(tune_file, tune_sets);
+      if (tune_budget > 0) spec.optimizer.budget = tune_budget;
+      if (tune_seed >= 0) spec.optimizer.seed = static_cast<std::uint64_t>(tune_seed);
+      topt.figures = !tune_no_figures;
+      topt.progress = usv::progress_wanted();
+      const auto r = usv::tune(spec, topt);
+      std::string gains;
+      const auto keys = usv::tuned_keys(spec);
+      for (std::size_t i = 0; i < keys.size(); ++i)
+        gains += (i ? ", " : "") + keys[i] + " = " + usv::format_number(r.best[i]);
+      std::printf("tune: %ld evaluations (%ld from the journal), %.1f s; objective on train %.6g -> %.6g", r.evaluations,
+                  r.replayed, r.wall_seconds, r.train_start, r.train_best);
+      if (r.test_start) std::printf(", on test %.6g -> %.6g", *r.test_start, *r.test_best);
+      std::printf("\n  best: %s\n  report in %s/report.md\n", gains.c_str(), topt.out.c_str());
+      if (!r.complete) {
+        std::fprintf(stderr, "tune: stopped before the end of the budget; best-so-far written; finish with --resume\n");
+        return kExitIncomplete;
+      }
       return kExitOk;
     }
     if (merge->parsed()) {
