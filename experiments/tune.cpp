@@ -251,12 +251,13 @@ Score score_metrics(const TuneSpec& s, const std::vector<double>& norm, const st
       ++sc.diverged;
       continue;
     }
+    double draw = 0;
     for (std::size_t i = 0; i < s.terms.size(); ++i) {
       const ObjectiveTerm& t = s.terms[i];
       const double v = r[t.metric];
       const double c = std::isnan(v) ? t.weight * s.censored_score : t.weight * v / norm[i];
       sc.terms[i] += c;
-      total += c;
+      draw += c;
     }
     for (std::size_t i = 0; i < s.constraints.size(); ++i) {
       const MetricConstraint& c = s.constraints[i];
@@ -269,8 +270,10 @@ Score score_metrics(const TuneSpec& s, const std::vector<double>& norm, const st
         pen = c.weight * viol * viol;
       }
       sc.constraints[i] += pen;
-      total += pen;
+      draw += pen;
     }
+    // A finished draw never scores worse than P: a diverged one (>= P) is never preferred.
+    total += std::min(draw, s.divergence_penalty);
   }
   const double n = static_cast<double>(m.size());
   for (auto& v : sc.terms) v /= n;

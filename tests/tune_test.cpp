@@ -234,6 +234,11 @@ TEST(TuneScore, PenaltiesAreAsDocumented) {
   const Score c = score_metrics(s, norm, {div}, {100});
   EXPECT_DOUBLE_EQ(c.objective, 875);
   EXPECT_EQ(c.diverged, 1);
+  RunMetrics huge = ok;
+  huge[Metric::itae] = 1e9;  // 1e9 normalised: capped at P = 500
+  const Score h = score_metrics(s, norm, {huge}, {100});
+  EXPECT_DOUBLE_EQ(h.objective, 500);
+  EXPECT_DOUBLE_EQ(h.terms[0], 1e9);
   const Score all = score_metrics(s, norm, {ok, never, div}, {100, 100, 100});
   EXPECT_DOUBLE_EQ(all.objective, (7.5 + 11 + 875) / 3);
   EXPECT_DOUBLE_EQ(all.divergence, 875.0 / 3);
