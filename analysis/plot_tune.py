@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Figures of `usvbench tune DIR`: figures/convergence.png (best objective so far
-vs evaluation, from history.csv) and figures/tracking.png (x-y path of the start
+vs evaluation, from history.csv) and figures/tracking.png (x-y path and e_p(t) of the start
 and best gains on the first training scenario, from tracks/*/trajectory.csv).
 Usage: /usr/bin/python3 analysis/plot_tune.py DIR"""
 import csv
@@ -50,25 +50,29 @@ def main(out):
         if os.path.exists(p):
             tracks[name] = read_csv(p)
     if tracks:
-        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.5))
         first = next(iter(tracks.values()))
         ax.plot([float(r["x_d"]) for r in first], [float(r["y_d"]) for r in first], "k--", label="reference")
         for name, style in (("start", "C3-"), ("best", "C0-")):
             if name in tracks:
                 t = tracks[name]
-                ax.plot([float(r["x"]) for r in t], [float(r["y"]) for r in t], style,
-                        label=name + " gains")
+                ax.plot([float(r["x"]) for r in t], [float(r["y"]) for r in t], style, label=name + " gains")
+                ax2.plot([float(r["t"]) for r in t], [float(r["e_p"]) for r in t], style, label=name + " gains")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
         ax.axis("equal")
         ax.legend()
         ax.grid(True, alpha=0.3)
+        ax2.set_xlabel("t (s)")
+        ax2.set_ylabel("position error e_p (m)")
+        ax2.set_yscale("log")
+        ax2.legend()
+        ax2.grid(True, alpha=0.3)
         fig.tight_layout()
         tmp = os.path.join(fig_dir, ".tracking.tmp.png")
         fig.savefig(tmp, dpi=120)
         os.replace(tmp, os.path.join(fig_dir, "tracking.png"))
         plt.close(fig)
-
 
 if __name__ == "__main__":
     if len(sys.argv) != 2:

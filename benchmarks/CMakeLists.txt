@@ -1,3 +1,3 @@
-add_executable(usvbench_benchmarks closed_loop_benchmark.cpp montecarlo_benchmark.cpp)
+add_executable(usvbench_benchmarks closed_loop_benchmark.cpp montecarlo_benchmark.cpp tune_benchmark.cpp)
 target_link_libraries(usvbench_benchmarks PRIVATE usvbench_core benchmark::benchmark benchmark::benchmark_main)
 target_compile_options(usvbench_benchmarks PRIVATE ${USV_WARNINGS})
