@@ -17,7 +17,7 @@ usv::TuneSpec spec(bool eight_draws) {
       {"parameters",
        {{{"key", "controller.lambda1"}, {"low", 1e2}, {"high", 1e8}, {"scale", "log"}},
         {{"key", "controller.lambda2"}, {"low", 1e2}, {"high", 1e9}, {"scale", "log"}}}},
-      {"objective", {{"terms", {{{"metric", "itae"}, {"weight", 1.0}}, {{"metric", "effort_tau_u"}, {"weight", 0.1}}}}}}};
+      {"objective", {{"terms", {{{"metric", usv::metric_name(usv::Metric::itae)}, {"weight", 1.0}}, {{"metric", usv::metric_name(usv::Metric::effort_tau_u)}, {"weight", 0.1}}}}}}};
   if (eight_draws)
     j["train"] = {{"sweep", std::string(USVBENCH_SOURCE_DIR) + "/sweeps/paper_straight_mc.json"}, {"seed", 5}, {"draws", 8}};
   return usv::tune_from_json(j, ".", {"simulation.t_final=20"});

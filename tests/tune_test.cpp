@@ -100,7 +100,7 @@ class TuneTest : public ::testing::Test {
             {"parameters",
              {{{"key", "controller.lambda1"}, {"low", 1e2}, {"high", 1e8}, {"scale", "log"}},
               {{"key", "controller.lambda2"}, {"low", 1e2}, {"high", 1e9}, {"scale", "log"}}}},
-            {"objective", {{"terms", {{{"metric", "itae"}, {"weight", 1.0}}, {{"metric", "effort_tau_u"}, {"weight", 0.1}}}}}},
+            {"objective", {{"terms", {{{"metric", metric_name(Metric::itae)}, {"weight", 1.0}}, {{"metric", metric_name(Metric::effort_tau_u)}, {"weight", 0.1}}}}}},
             {"optimizer", {{"budget", budget}, {"seed", 3}}}};
   }
 
@@ -119,7 +119,10 @@ TEST_F(TuneTest, ImprovesThePrintedGainsStaysInBoundsAndBestJsonReproducesTheBes
     EXPECT_TRUE(fs::exists(out / name)) << name;
   const auto hist = lines(test::slurp((out / "history.csv").string()));
   ASSERT_EQ(hist.size(), 1u + 37u);  // header, the start, 36 evaluations
-  EXPECT_EQ(hist[0].rfind("evaluation,phase,controller.lambda1,controller.lambda2,objective,term_itae,", 0), 0u);
+  EXPECT_EQ(hist[0].rfind(std::string("evaluation,phase,controller.lambda1,controller.lambda2,objective,term_") +
+                              metric_name(Metric::itae) + ",term_" + metric_name(Metric::effort_tau_u) + ",",
+                          0),
+            0u);
   double start = 0, best = 1e300;
   for (std::size_t i = 1; i < hist.size(); ++i) {
     const auto f2 = fields(hist[i]);
@@ -208,12 +211,37 @@ TEST_F(TuneTest, DivergedCandidatesGetThePenaltyAndTuningGoesOn) {
   EXPECT_GT(diverged, 0);
 }
 
+// Discrete p/q pairs: an outer loop over the choices with the budget split evenly (5 + 4 of 9).
+TEST_F(TuneTest, DiscreteChoicesAreAnOuterLoopWithTheBudgetSplitEvenly) {
+  json j = straight(9, 3);
+  j["parameters"].push_back({{"keys", {"controller.p1", "controller.q1"}}, {"choice", {{5, 3}, {7, 5}}}});
+  const fs::path out = root_ / "out";
+  const Cli r = run({"tune", file(j), "--out", out.string(), "--no-figures"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto hist = lines(test::slurp((out / "history.csv").string()));
+  ASSERT_EQ(hist.size(), 11u);
+  EXPECT_EQ(hist[0].rfind("evaluation,phase,controller.lambda1,controller.lambda2,controller.p1,controller.q1,", 0), 0u);
+  int first = 0, second = 0;
+  for (std::size_t i = 2; i < hist.size(); ++i) {
+    const auto f = fields(hist[i]);
+    if (f[4] == "5" && f[5] == "3") {
+      EXPECT_EQ(second, 0) << "choice 0 after choice 1";
+    }
+    first += f[4] == "5" && f[5] == "3";
+    second += f[4] == "7" && f[5] == "5";
+  }
+  EXPECT_EQ(first, 5);
+  EXPECT_EQ(second, 4);
+  const json best = load_json_file((out / "best.json").string());
+  EXPECT_TRUE(best["controller"]["p1"].is_number_integer());
+}
+
 TEST(TuneScore, PenaltiesAreAsDocumented) {
   json j = {{"base", test::source_path("scenarios/paper_straight.json")},
             {"parameters", {{{"key", "controller.lambda1"}, {"low", 1e2}, {"high", 1e8}, {"scale", "log"}}}},
             {"objective",
-             {{"terms", {{{"metric", "itae"}, {"weight", 2.0}}, {{"metric", "settling_time"}, {"weight", 1.0}}}},
-              {"constraints", {{{"metric", "peak_tau_u"}, {"max", 100.0}, {"weight", 10.0}}}},
+             {{"terms", {{{"metric", metric_name(Metric::itae)}, {"weight", 2.0}}, {{"metric", metric_name(Metric::settling_time)}, {"weight", 1.0}}}},
+              {"constraints", {{{"metric", metric_name(Metric::peak_tau_u)}, {"max", 100.0}, {"weight", 10.0}}}},
               {"divergence_penalty", 500.0},
               {"censored_score", 7.0}}}};
   const TuneSpec s = tune_from_json(j, ".");
@@ -263,9 +291,9 @@ TEST_F(TuneTest, BadTuneFilesExit2NamingTheKeyAndWriteNothing) {
       {[](json& j) { j["optimizer"]["algorithm"] = "GN_MAGIC"; }, {"optimizer.algorithm", "GN_MAGIC", "LN_BOBYQA", "GN_CRS2_LM"}},
       {[](json& j) { j["optimizer"]["budget"] = 0; }, {"optimizer.budget"}},
       {[](json& j) { j["optimizer"]["budget"] = -5; }, {"optimizer.budget"}},
-      {[](json& j) { j["objective"]["terms"][0]["metric"] = "itea"; }, {"objective.terms.0.metric", "itea", "itae, rms_ep"}},
+      {[](json& j) { j["objective"]["terms"][0]["metric"] = "itea"; }, {"objective.terms.0.metric", "itea", metric_names_joined()}},
       {[](json& j) { j["objective"]["constraints"] = {{{"metric", "peak_tau"}, {"max", 3e5}}}; },
-       {"objective.constraints.0.metric", "peak_tau", "peak_tau_u"}},
+       {"objective.constraints.0.metric", "peak_tau", metric_names_joined()}},
       {[](json& j) { j["parameters"].push_back({{"keys", {"controller.p1", "controller.q1"}}, {"choice", {{5, 3}, {4, 3}}}}); },
        {"parameters.2.choice.1", "odd"}},
       {[](json& j) { j["parameters"].push_back({{"keys", {"controller.p1", "controller.q1"}}, {"choice", {{3, 5}}}}); },
