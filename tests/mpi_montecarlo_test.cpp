@@ -1,0 +1,155 @@
+// usvbench-mpi montecarlo under mpirun: the same bytes as one usvbench process
+// at 1, 2 and 3 ranks; a rank killed mid-sweep ends the job with a message, and
+// --resume (with 2 ranks, or with plain usvbench) completes it to the same bytes.
+#include <gtest/gtest.h>
+
+#ifdef USVBENCH_MPI_BINARY
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "experiments/scenario.hpp"
+#include "test_util.hpp"
+
+extern char** environ;
+
+namespace usv {
+namespace {
+
+namespace fs = std::filesystem;
+using test::slurp;
+
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
+  std::vector<char*> a;
+  for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+  a.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, a[0], &fa, nullptr, a.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int run(const std::vector<std::string>& argv, const std::string& log) { return wait_for(spawn(argv, log)); }
+
+std::vector<std::string> mpirun(int n) {
+  return {USVBENCH_MPIRUN, "--allow-run-as-root", "--oversubscribe", "-n", std::to_string(n), USVBENCH_MPI_BINARY};
+}
+
+std::string root_dir() {
+  static const std::string d = [] {
+    const std::string r = (fs::temp_directory_path() / ("usvbench_mpi_" + std::to_string(::getpid()))).string();
+    fs::remove_all(r);
+    fs::create_directories(r);
+    return r;
+  }();
+  return d;
+}
+
+std::string sweep_file(long runs, double t_final) {
+  json s = load_json_file(test::source_path("sweeps/paper_straight_mc.json"));
+  s["runs"] = runs;
+  s["configurations"] = json::array({s["configurations"][0], s["configurations"][1]});
+  json base = load_json_file(test::source_path("scenarios/paper_straight.json"));
+  base["simulation"]["t_final"] = t_final;
+  s["base"] = base;
+  const std::string p = root_dir() + "/sweep_" + std::to_string(runs) + ".json";
+  std::ofstream(p) << s.dump(2);
+  return p;
+}
+
+const char* kFiles[] = {"runs.csv", "summary.json", "summary.csv", "paired.json", "paired.csv", "report.md"};
+
+TEST(MpiMonteCarlo, OneTwoAndThreeRanksGiveTheBytesOfOneProcess) {
+  const std::string sweep = sweep_file(7, 3), single = root_dir() + "/single";
+  ASSERT_EQ(run({USVBENCH_BINARY, "montecarlo", sweep, "--out", single, "--no-figures"}, root_dir() + "/single.log"), 0);
+  for (int n : {1, 2, 3}) {
+    const std::string out = root_dir() + "/ranks" + std::to_string(n);
+    auto argv = mpirun(n);
+    for (const char* a : {"montecarlo", sweep.c_str(), "--out", out.c_str(), "--no-figures", "--threads", "1"})
+      argv.push_back(a);
+    ASSERT_EQ(run(argv, out + ".log"), 0) << slurp(out + ".log");
+    for (const char* f : kFiles) EXPECT_EQ(slurp(single + "/" + f), slurp(out + "/" + f)) << n << " ranks: " << f;
+  }
+}
+
+// The PID of the rank-`rank` process of the job writing to `out` (from /proc).
+pid_t find_rank(const std::string& out, int rank) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmd = slurp(e.path().string() + "/cmdline"), env = slurp(e.path().string() + "/environ");
+    for (auto& c : cmd) c = c == '\0' ? ' ' : c;
+    if (cmd.find(USVBENCH_MPI_BINARY) != 0 || cmd.find(out) == std::string::npos) continue;
+    if (env.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') != std::string::npos)
+      return static_cast<pid_t>(std::stol(name));
+  }
+  return -1;
+}
+
+TEST(MpiMonteCarlo, AKilledRankEndsTheJobAndResumeCompletesItToTheSameBytes) {
+  const std::string sweep = sweep_file(40, 20), single = root_dir() + "/single40";
+  ASSERT_EQ(run({USVBENCH_BINARY, "montecarlo", sweep, "--out", single, "--no-figures"}, single + ".log"), 0);
+  const std::string out = root_dir() + "/killed";
+  auto argv = mpirun(3);
+  for (const char* a : {"montecarlo", sweep.c_str(), "--out", out.c_str(), "--no-figures", "--threads", "1"})
+    argv.push_back(a);
+  const pid_t job = spawn(argv, out + ".log");
+  ASSERT_GT(job, 0);
+  // Wait until the journal holds a few rows, then kill rank 1.
+  pid_t victim = -1;
+  for (int i = 0; i < 600 && victim < 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const std::string j = slurp(out + "/runs.journal.csv");
+    if (std::count(j.begin(), j.end(), '\n') > 6) victim = find_rank(out, 1);
+  }
+  ASSERT_GT(victim, 0) << "rank 1 not found";
+  ::kill(victim, SIGKILL);
+  const int rc = wait_for(job);
+  EXPECT_NE(rc, 0);
+  const std::string log = slurp(out + ".log");
+  EXPECT_NE(log.find("signal 9"), std::string::npos) << log;
+  const std::string partial = slurp(out + "/runs.journal.csv");
+  const auto rows = std::count(partial.begin(), partial.end(), '\n') - 1;
+  EXPECT_GT(rows, 0);
+  EXPECT_LT(rows, 80) << "the job finished before the kill took effect";
+  ASSERT_FALSE(fs::exists(out + "/runs.csv"));
+  // Resume the same partial folder twice: with 2 ranks and with plain usvbench.
+  const std::string a = root_dir() + "/resumed_mpi", b = root_dir() + "/resumed_plain";
+  fs::copy(out, a, fs::copy_options::recursive);
+  fs::copy(out, b, fs::copy_options::recursive);
+  auto ra = mpirun(2);
+  for (const char* x : {"montecarlo", sweep.c_str(), "--out", a.c_str(), "--no-figures", "--resume", "--threads", "1"})
+    ra.push_back(x);
+  ASSERT_EQ(run(ra, a + ".log"), 0) << slurp(a + ".log");
+  ASSERT_EQ(run({USVBENCH_BINARY, "montecarlo", sweep, "--out", b, "--no-figures", "--resume"}, b + ".log"), 0)
+      << slurp(b + ".log");
+  for (const char* f : kFiles) {
+    EXPECT_EQ(slurp(single + "/" + f), slurp(a + "/" + f)) << "mpi resume: " << f;
+    EXPECT_EQ(slurp(single + "/" + f), slurp(b + "/" + f)) << "plain resume: " << f;
+  }
+}
+
+}  // namespace
+}  // namespace usv
+
+#endif  // USVBENCH_MPI_BINARY
