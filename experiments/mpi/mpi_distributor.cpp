@@ -117,11 +117,16 @@ void MpiDistributor::run(long n, const Compute& compute, const Consume& consume)
     local_.run(n, compute, consume);
     return;
   }
+  const auto t0 = std::chrono::steady_clock::now();
   if (rank_ == 0)
     coordinate(n, compute, consume);
   else
     work(compute);
-  MPI_Barrier(MPI_COMM_WORLD);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Rank 0's own thread never waits for work; its idle share is 0 by construction.
+  const double mine = rank_ == 0 || wall <= 0 ? 0.0 : idle_seconds_ / wall;
+  idle_fractions_.assign(static_cast<std::size_t>(size_), 0.0);
+  MPI_Gather(&mine, 1, MPI_DOUBLE, idle_fractions_.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
 }
 
 void MpiDistributor::coordinate(long n, const Compute& compute, const Consume& consume) {

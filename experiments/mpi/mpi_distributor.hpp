@@ -31,8 +31,9 @@ class MpiDistributor final : public TaskDistributor {
   void barrier() override;
   int rank() const { return rank_; }
 
-  // Idle time of this rank in the last run() (waiting for work), s.
-  double idle_seconds() const { return idle_seconds_; }
+  // Per rank, from the last run() with more than one rank (on rank 0 only):
+  // the fraction of the call's wall time spent waiting for work or results.
+  const std::vector<double>& idle_fractions() const { return idle_fractions_; }
 
  private:
   void coordinate(long n, const Compute& compute, const Consume& consume);
@@ -40,6 +41,7 @@ class MpiDistributor final : public TaskDistributor {
   int rank_ = 0, size_ = 1;
   LocalDistributor local_;
   double idle_seconds_ = 0;
+  std::vector<double> idle_fractions_;
 };
 
 }  // namespace usv

@@ -51,6 +51,12 @@ int main(int argc, char** argv) {
     usv::install_task_distributor(&d);
     rc = run_cli(argc, argv);
     usv::install_task_distributor(nullptr);
+    if (rank == 0 && distributed && d.processes() > 1 && !d.idle_fractions().empty()) {
+      std::string f;
+      for (double x : d.idle_fractions()) f += " " + std::to_string(x).substr(0, 5);
+      std::fprintf(stderr, "usvbench-mpi: %d ranks; idle fraction per rank (rank 0 first):%s\n", d.processes(),
+                   f.c_str());
+    }
   }
   if (rc != 0) {
     std::fflush(nullptr);
