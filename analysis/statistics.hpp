@@ -59,10 +59,10 @@ ConfidenceInterval bootstrap_mean_ci(const std::vector<double>& x, int resamples
 struct BootstrapParams {
   int resamples = 2000;  // B
   double level = 0.95;   // confidence level of the interval
-  template <class V>
-  void visit(V& v) {
-    v("resamples", resamples);
-    v("level", level);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("resamples", self.resamples);
+    v("level", self.level);
   }
   // Throws usv::InputError naming the key (declared in core/params.hpp).
   void validate(const std::string& path) const;

@@ -7,7 +7,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "controllers/virtual_control.hpp"
 #include "core/registry.hpp"
 #include "core/types.hpp"
 #include "plants/vessel.hpp"
@@ -17,7 +19,8 @@ namespace usv {
 class Disturbance;
 
 struct ControllerContext {
-  VesselParams nominal;  // the model the controller is designed on
+  VesselParams nominal;       // the model the controller is designed on
+  VirtualLawParams guidance;  // the scenario's virtual law (section `guidance`)
 };
 
 class Controller {
@@ -30,6 +33,18 @@ class Controller {
                        const DisturbanceEstimate& d_hat, const double* xc, double* xc_dot,
                        ControlDiagnostics& diag) const = 0;
   virtual json to_json() const = 0;  // resolved parameters, including "type"
+
+  // The virtual law (eq. 8-11, 38) the controller tracks: the scenario's
+  // guidance, with the keys of guidance_overrides() taken from its own section.
+  virtual const VirtualLawGains& virtual_law_gains() const = 0;
+  // Keys of the controller section that override the scenario's guidance
+  // (k1, k2, D, eq38_cross_gains); empty when it follows the scenario's.
+  virtual std::vector<std::string> guidance_overrides() const = 0;
+  bool overrides_guidance() const { return !guidance_overrides().empty(); }
+
+  // Names of the extra internals written into ControlDiagnostics::extra[0..n-1]
+  // (at most ControlDiagnostics::kMaxExtra); recorded as trajectory columns.
+  virtual std::vector<std::string> extra_diagnostic_names() const { return {}; }
 };
 
 using ControllerRegistry = Registry<Controller, ControllerContext>;

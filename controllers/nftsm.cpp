@@ -1,9 +1,9 @@
-// Equations: see controllers/nftsm.hpp (reconstructed NFTSM, SPEC section 6).
+// Equations: see controllers/nftsm.hpp (reconstructed NFTSM, docs/mathematics.md section 6).
 #include "controllers/nftsm.hpp"
 
 #include <cmath>
 
-#include "controllers/smc.hpp"  // YawChannel: the yaw algebra shared with smc
+#include "controllers/yaw_channel.hpp"
 #include "core/math.hpp"
 
 namespace usv {
@@ -25,8 +25,8 @@ void require_nftsm_exponents(const std::string& path, const char* gk, int g, con
 }
 }  // namespace
 
-void NftsmParams::validate(const std::string& path) {
-  finish_virtual_law(path, law, eq38_cross_gains);
+void NftsmParams::validate(const std::string& path) const {
+  guidance.validate(path);
   require_nonnegative(path, "ka1", ka1);
   require_positive(path, "kb1", kb1);
   require_nonnegative(path, "ka2", ka2);
@@ -39,42 +39,45 @@ void NftsmParams::validate(const std::string& path) {
   require_positive(path, "b_min", b_min);
 }
 
-Nftsm::Nftsm(const NftsmParams& p, const VesselParams& nominal) : p_(p), m_(nominal) {
-  a1_ = static_cast<double>(p_.g1) / p_.h1;
-  r1_ = static_cast<double>(p_.p1) / p_.q1;
-  r1_2m_ = 2.0 - r1_;
-  c1_ = p_.q1 / (p_.kb1 * p_.p1);
-  a2_ = static_cast<double>(p_.g2) / p_.h2;
-  r2_ = static_cast<double>(p_.p2) / p_.q2;
-  r2_2m_ = 2.0 - r2_;
-  c2_ = p_.q2 / (p_.kb2 * p_.p2);
+Nftsm::Nftsm(const NftsmParams& p, const ControllerContext& ctx)
+    : p_(p), model_(ctx.nominal), law_(p.guidance.applied_to(ctx.guidance)) {
+  surge_fast_exp_ = static_cast<double>(p_.g1) / p_.h1;
+  surge_exp_ = static_cast<double>(p_.p1) / p_.q1;
+  surge_reach_exp_ = 2.0 - surge_exp_;
+  surge_reach_coef_ = p_.q1 / (p_.kb1 * p_.p1);
+  yaw_fast_exp_ = static_cast<double>(p_.g2) / p_.h2;
+  yaw_exp_ = static_cast<double>(p_.p2) / p_.q2;
+  yaw_reach_exp_ = 2.0 - yaw_exp_;
+  yaw_reach_coef_ = p_.q2 / (p_.kb2 * p_.p2);
 }
 
 Vec3 Nftsm::compute(double, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& dh,
                     const double* xc, double* xc_dot, ControlDiagnostics& diag) const {
-  const double m11 = m_.m11, m22 = m_.m22, m33 = m_.m33;
+  const double m11 = model_.m11, m22 = model_.m22, m33 = model_.m33;
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
 
-  const VirtualLaw w = virtual_law(p_.law, x, ref);  // eq. 8-11, 38 (exact derivatives)
+  const VirtualLaw w = virtual_law(law_, x, ref);  // eq. 8-11, 38 (exact derivatives)
   const double ue = u - w.alpha_u;
   const double ve = v - w.alpha_v;
   xc_dot[0] = ue;
 
   // Surge: e = ∫ue, e' = ue.
   const double e1 = xc[0];
-  const double s1 = e1 + p_.ka1 * sig(e1, a1_) + p_.kb1 * sig(ue, r1_);
-  const double fast1 = 1.0 + p_.ka1 * a1_ * abs_pow(e1, a1_ - 1.0);
-  const double tau_u = -m22 * v * r + m_.d11 * u + m11 * w.alpha_u_dot - m11 * c1_ * fast1 * sig(ue, r1_2m_) -
+  const double s1 = e1 + p_.ka1 * sig(e1, surge_fast_exp_) + p_.kb1 * sig(ue, surge_exp_);
+  const double fast1 = 1.0 + p_.ka1 * surge_fast_exp_ * abs_pow(e1, surge_fast_exp_ - 1.0);
+  const double tau_u = -m22 * v * r + model_.d11 * u + m11 * w.alpha_u_dot - m11 * surge_reach_coef_ * fast1 * sig(ue, surge_reach_exp_) -
                        p_.lambda1 * sat(s1, p_.sat_delta) - dh.tau_d_hat[0];
 
   // Yaw: e = ve, e' = ve'; m22 m33 ve'' = b (tau_r + tau_dr) + h0.
-  const YawChannel y = yaw_channel(m_, p_.law, x, ref, w, dh, tau_u, p_.b_min);
-  const double s2 = ve + p_.ka2 * sig(ve, a2_) + p_.kb2 * sig(y.ve_dot, r2_);
-  const double fast2 = 1.0 + p_.ka2 * a2_ * abs_pow(ve, a2_ - 1.0);
-  const double h = y.h0 + m22 * m33 * c2_ * fast2 * sig(y.ve_dot, r2_2m_);
+  const YawChannel y = yaw_channel(model_, x, w, dh, tau_u, p_.b_min);
+  const double s2 = ve + p_.ka2 * sig(ve, yaw_fast_exp_) + p_.kb2 * sig(y.ve_dot, yaw_exp_);
+  const double fast2 = 1.0 + p_.ka2 * yaw_fast_exp_ * abs_pow(ve, yaw_fast_exp_ - 1.0);
+  const double h0 = yaw_h(y, model_, x, w, dh, w.alpha_u_dot, omega_rate(law_, x, ref, w, y.u_dot, y.v_dot));
+  const double h = h0 + m22 * m33 * yaw_reach_coef_ * fast2 * sig(y.ve_dot, yaw_reach_exp_);
   const double tau_r = -h / y.b - p_.lambda2 * sat(s2, p_.sat_delta) - dh.tau_d_hat[2];
 
   fill_diagnostics(diag, w, ue, ve, s1, s2, y.guarded);
+  diag.extra[0] = y.b_raw;
   return {tau_u, 0.0, tau_r};
 }
 

@@ -5,7 +5,7 @@
 namespace usv {
 
 namespace {
-// "ntsm" = binn_ntsm with derivatives "exact" (the ablation without BINN, SPEC
+// "ntsm" = binn_ntsm with derivatives "exact" (the ablation without BINN, docs/mathematics.md
 // section 6): same keys as binn_ntsm; `derivatives` defaults to "exact" and any
 // other value is rejected (its resolved JSON carries "derivatives": "exact", so
 // it round-trips). The BINN keys (A1 ... D2, binn_init) and T_f are accepted
@@ -21,7 +21,7 @@ std::unique_ptr<Controller> make_ntsm(const json& j, const std::string& path, co
                  "\"; use type binn_ntsm for \"binn\" or \"filtered\")");
   }
   auto p = read_params<BinnNtsmParams>(k, path);
-  return std::make_unique<BinnNtsm>(p, ctx.nominal, "ntsm");
+  return std::make_unique<BinnNtsm>(p, ctx, "ntsm");
 }
 }  // namespace
 
@@ -31,16 +31,16 @@ const ControllerRegistry& controller_registry() {
     r.add("binn_ntsm", "proposed BINN-NTSM controller (eq. 27-43); derivatives binn|exact|filtered",
           [](const json& j, const std::string& path, const ControllerContext& ctx) {
             auto p = read_params<BinnNtsmParams>(j, path);
-            return std::make_unique<BinnNtsm>(p, ctx.nominal);
+            return std::make_unique<BinnNtsm>(p, ctx);
           });
     r.add("ntsm", "proposed NTSM law without BINN: binn_ntsm with exact derivatives (ablation)", make_ntsm);
     r.add("smc", "original SMC baseline: linear surfaces, sign|sat switching, exact derivatives",
           [](const json& j, const std::string& path, const ControllerContext& ctx) {
-            return std::make_unique<Smc>(read_params<SmcParams>(j, path), ctx.nominal);
+            return std::make_unique<Smc>(read_params<SmcParams>(j, path), ctx);
           });
     r.add("nftsm", "non-singular fast terminal SMC, reconstructed after ref. [45] (equations not available)",
           [](const json& j, const std::string& path, const ControllerContext& ctx) {
-            return std::make_unique<Nftsm>(read_params<NftsmParams>(j, path), ctx.nominal);
+            return std::make_unique<Nftsm>(read_params<NftsmParams>(j, path), ctx);
           });
     return r;
   }();

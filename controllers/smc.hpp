@@ -1,4 +1,4 @@
-// Baseline "original SMC" of the paper's comparison (SPEC section 6): the same
+// Baseline "original SMC" of the paper's comparison (docs/mathematics.md section 6): the same
 // virtual law (eq. 8-11), linear sliding surfaces, switching reaching terms,
 // exact derivatives and the same observer compensation as the proposed law.
 //
@@ -13,7 +13,7 @@
 //   => m11 s1' = -k1s sw(s1) + (tau_du - tau_du^):  s1' = -k1s sw(s1) / m11 with the ideal observer.
 //
 // Yaw (cf. eq. 36-43):    s2 = ve' + c2 ve,  ve' = v' - alpha_v'.
-//   Differentiating ve' along eq. 3 (the algebra of eq. 40-42, see YawChannel):
+//   Differentiating ve' along eq. 3 (the algebra of eq. 40-42, controllers/yaw_channel.hpp):
 //   m22 m33 ve'' = b (tau_r + tau_dr) + h0,  b = m22 alpha_u - m11 u,
 //   h0 = m22 alpha_u ((m11 - m22) u v - d33 r) + m22 m33 (r alpha_u' - omega')
 //        - d22 m33 v' - m11 m33 u' r + m11 d33 u r + m11 (m22 - m11) u^2 v + m33 tau_dv^'
@@ -38,25 +38,8 @@
 
 namespace usv {
 
-// The yaw-channel algebra shared by smc and nftsm (eq. 40-42 with exact
-// derivatives): m22 m33 ve'' = b (tau_r + tau_dr) + h0.
-// v' and u' use the model with the estimated disturbance and the surge input
-// just computed (u' does not depend on tau_r: no algebraic loop).
-struct YawChannel {
-  double v_dot = 0, u_dot = 0;  // model v', u' (eq. 3) with tau_d^
-  double ve_dot = 0;            // ve' = v' - alpha_v'
-  double omega_dot = 0;         // exact omega' (forward-mode AD of eq. 38)
-  double b = 0;                 // m22 alpha_u - m11 u, after the |b| >= b_min guard
-  double b_raw = 0;             // before the guard
-  bool guarded = false;
-  double h0 = 0;                // eq. 42 without the reaching term
-};
-YawChannel yaw_channel(const VesselParams& m, const VirtualLawParams& law, const VesselState& x,
-                       const RefPoint& ref, const VirtualLaw& w, const DisturbanceEstimate& dh, double tau_u,
-                       double b_min);
-
 struct SmcParams {
-  VirtualLawParams law;              // k1, k2, D: the proposed law's section 4.1 values
+  VirtualLawOverride guidance;       // k1, k2, D, eq38_cross_gains: only to override the scenario's
   double c1 = 0.5;                   // surge surface s1 = ue + c1 ∫ue, 1/s
   double c2 = 0.5;                   // yaw surface s2 = ve' + c2 ve, 1/s
   // Defaults (the paper prints none): k1s, k2s exceed the section 4.1
@@ -72,36 +55,38 @@ struct SmcParams {
   std::string switching = "sign";    // "sign" (original SMC) or "sat" (eq. 32)
   double sat_delta = 0.1;            // boundary layer of "sat"
   double b_min = 1.0;                // guard on b = m22 alpha_u - m11 u
-  std::string eq38_cross_gains = "corrected";
 
-  bool use_sat = false;  // derived from `switching`
-
-  template <class V>
-  void visit(V& v) {
-    visit_virtual_law(v, law, eq38_cross_gains);
-    v("c1", c1); v("c2", c2);
-    v("k1s", k1s); v("k2s", k2s);
-    v("switching", switching); v("sat_delta", sat_delta);
-    v("b_min", b_min);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    VirtualLawOverride::visit(self.guidance, v);
+    v("c1", self.c1); v("c2", self.c2);
+    v("k1s", self.k1s); v("k2s", self.k2s);
+    v("switching", self.switching); v("sat_delta", self.sat_delta);
+    v("b_min", self.b_min);
   }
-  void validate(const std::string& path);
+  void validate(const std::string& path) const;
 };
 
 class Smc final : public Controller {
  public:
-  Smc(const SmcParams& p, const VesselParams& nominal) : p_(p), m_(nominal) {}
+  Smc(const SmcParams& p, const ControllerContext& ctx);
   int state_size() const override { return 1; }  // [integral of ue]
   void init_state(const VesselState&, const RefPoint&, double* xc) const override { xc[0] = 0.0; }
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
   json to_json() const override;
+  const VirtualLawGains& virtual_law_gains() const override { return law_; }
+  std::vector<std::string> guidance_overrides() const override { return p_.guidance.keys(); }
+  std::vector<std::string> extra_diagnostic_names() const override { return {"b"}; }  // before its guard
   const SmcParams& params() const { return p_; }
   // sw(s): sign(s) or sat(s, sat_delta).
   double switching(double s) const;
 
  private:
   SmcParams p_;
-  VesselParams m_;
+  VesselParams model_;
+  VirtualLawGains law_;
+  bool use_sat_;  // switching "sat"
 };
 
 }  // namespace usv

@@ -4,7 +4,7 @@
 
 namespace usv {
 
-double omega_rate(const VirtualLawParams& p, const VesselState& x, const RefPoint& ref,
+double omega_rate(const VirtualLawGains& p, const VesselState& x, const RefPoint& ref,
                   const VirtualLaw& w, double u_dot, double v_dot) {
   using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
@@ -20,14 +20,6 @@ double omega_rate(const VirtualLawParams& p, const VesselState& x, const RefPoin
   // omega = cos(psi) ay' - sin(psi) ax', psi' = r.
   return -r * w.s * ay_dot.value() + w.c * ay_dot.derivatives()[0] - r * w.c * ax_dot.value() -
          w.s * ax_dot.derivatives()[0];
-}
-
-void finish_virtual_law(const std::string& path, VirtualLawParams& p, const std::string& eq38) {
-  require_positive(path, "k1", p.k1);
-  require_positive(path, "k2", p.k2);
-  require_positive(path, "D", p.D);
-  require_one_of(path, "eq38_cross_gains", eq38, {"corrected", "paper"});
-  p.cross = eq38 == "paper" ? CrossGains::paper : CrossGains::corrected;
 }
 
 }  // namespace usv

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/params.hpp"
+#include "controllers/guidance.hpp"
 #include "core/types.hpp"
 
 namespace usv {
@@ -15,9 +15,15 @@ namespace usv {
 // "paper": the printed eq. 38 swaps them (identical when k1 = k2).
 enum class CrossGains { corrected, paper };
 
-struct VirtualLawParams {
-  double k1 = 1.3, k2 = 1.3, D = 5.0;  // section 4.1
+// The virtual law ready for evaluation: the resolved guidance with the eq. 38
+// option as an enum, derived once when a controller is built.
+struct VirtualLawGains {
+  double k1 = 1.3, k2 = 1.3, D = 5.0;
   CrossGains cross = CrossGains::corrected;
+  VirtualLawGains() = default;
+  explicit VirtualLawGains(const VirtualLawParams& p)
+      : k1(p.k1), k2(p.k2), D(p.D),
+        cross(p.eq38_cross_gains == "paper" ? CrossGains::paper : CrossGains::corrected) {}
 };
 
 struct VirtualLaw {
@@ -37,12 +43,12 @@ struct VirtualLaw {
 // in double and omega' by forward-mode automatic differentiation.
 template <class T>
 void eq38_brackets(const T& xe, const T& ye, const T& xe_dot, const T& ye_dot, const T& xd2,
-                   const T& yd2, const VirtualLawParams& p, T& ax_dot, T& ay_dot) {
+                   const T& yd2, const VirtualLawGains& p, T& ax_dot, T& ay_dot) {
   using std::sqrt;
   const T L2 = xe * xe + ye * ye + p.D;
   const T L = sqrt(L2);
   const T L3 = L2 * L;
-  if (p.cross == CrossGains::corrected) {  // SPEC section 2
+  if (p.cross == CrossGains::corrected) {  // docs/mathematics.md section 2
     ax_dot = xd2 - p.k1 * ((1.0 / L - xe * xe / L3) * xe_dot - xe * ye / L3 * ye_dot);
     ay_dot = yd2 - p.k2 * ((1.0 / L - ye * ye / L3) * ye_dot - xe * ye / L3 * xe_dot);
   } else {  // eq. 38 as printed: k2 in the x-bracket cross term, k1 in the y-bracket
@@ -51,7 +57,7 @@ void eq38_brackets(const T& xe, const T& ye, const T& xe_dot, const T& ye_dot, c
   }
 }
 
-inline VirtualLaw virtual_law(const VirtualLawParams& p, const VesselState& x, const RefPoint& ref) {
+inline VirtualLaw virtual_law(const VirtualLawGains& p, const VesselState& x, const RefPoint& ref) {
   VirtualLaw w;
   const double psi = x.eta[2], u = x.nu[0], v = x.nu[1], r = x.nu[2];
   w.c = std::cos(psi);
@@ -87,17 +93,7 @@ inline void fill_diagnostics(ControlDiagnostics& d, const VirtualLaw& w, double 
 // omega' (exact) by forward-mode AD of eq. 38, given u' and v' (which do not
 // depend on tau_r, so there is no algebraic loop) and the reference's third
 // derivative.
-double omega_rate(const VirtualLawParams& p, const VesselState& x, const RefPoint& ref,
+double omega_rate(const VirtualLawGains& p, const VesselState& x, const RefPoint& ref,
                   const VirtualLaw& w, double u_dot, double v_dot);
-
-// JSON helpers for the three gains and the eq. 38 option, shared by controllers.
-template <class V>
-void visit_virtual_law(V& v, VirtualLawParams& p, std::string& eq38) {
-  v("k1", p.k1);
-  v("k2", p.k2);
-  v("D", p.D);
-  v("eq38_cross_gains", eq38);
-}
-void finish_virtual_law(const std::string& path, VirtualLawParams& p, const std::string& eq38);
 
 }  // namespace usv

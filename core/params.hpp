@@ -1,7 +1,10 @@
 // Parameters are data: each plug-in declares its fields once in a
-// `template <class V> void visit(V&)` and the same list serves reading a JSON
-// object (with defaults, type checks and unknown-key rejection) and writing the
-// fully resolved object back.
+// `template <class Self, class V> static void visit(Self& self, V& v)` and the
+// same list serves reading a JSON object (Self = P: defaults, type checks and
+// unknown-key rejection) and writing the fully resolved object back
+// (Self = const P). A parameter struct holds what the file says; validate() is a
+// const check, and enums or other derived values are computed by the plug-in
+// that uses them (in its constructor), never stored twice in the struct.
 #pragma once
 
 #include <optional>
@@ -32,6 +35,14 @@ const json* json_at(const json& j, const std::string& dotted);
 // Sets the value at a dotted path, creating objects on the way; `what` prefixes errors.
 void json_set(json& j, const std::string& dotted, const json& value, const std::string& what);
 
+// A key that may be absent, e.g. a controller's override of a scenario-level
+// value: absent reads as "not given" and is not written back (unlike
+// std::optional<double>, whose "no value" is the JSON null, e.g. "no limit").
+template <class T>
+struct OptionalKey : std::optional<T> {
+  using std::optional<T>::optional;
+};
+
 // Reads the keys of one JSON object; remembers which were used so that
 // finish() can reject the rest.
 class ParamReader {
@@ -45,6 +56,16 @@ class ParamReader {
   void operator()(const char* key, Vec3& v);
   void operator()(const char* key, std::optional<double>& v);
   void operator()(const char* key, std::vector<double>& v);
+  template <class T>
+  void operator()(const char* key, OptionalKey<T>& v) {
+    if (obj_.is_object() && obj_.contains(key)) {
+      T given{};
+      (*this)(key, given);
+      v.emplace(given);
+    } else {
+      used_.insert(key);
+    }
+  }
 
   // Marks a key as handled elsewhere (e.g. "type").
   void accept(const char* key) { used_.insert(key); }
@@ -69,6 +90,10 @@ class ParamWriter {
   void operator()(const char* key, const std::optional<double>& v) {
     out_[key] = v ? json(*v) : json(nullptr);
   }
+  template <class T>
+  void operator()(const char* key, const OptionalKey<T>& v) {
+    if (v) (*this)(key, *v);
+  }
 
  private:
   json& out_;
@@ -81,7 +106,7 @@ P read_params(const json& object, const std::string& path, bool has_type_key = t
   P p;
   ParamReader r(object, path);
   if (has_type_key) r.accept("type");
-  p.visit(r);
+  P::visit(p, r);
   r.finish();
   p.validate(path);
   return p;
@@ -91,7 +116,7 @@ template <class P>
 json write_params(const P& p) {
   json out = json::object();
   ParamWriter w(out);
-  const_cast<P&>(p).visit(w);  // visit() only reads through a writer
+  P::visit(p, w);  // Self = const P: the writer only reads
   return out;
 }
 

@@ -2,6 +2,8 @@
 // closed-loop hot path free of heap allocation.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 namespace usv {
@@ -9,8 +11,13 @@ namespace usv {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-// The closed-loop state never exceeds this many entries (vessel 6 + controller
-// + observer); a fixed capacity keeps every RK stage allocation-free.
+// Capacity of the closed-loop state [vessel | controller | observer]: the vessel
+// has 6 entries, the largest controller state 3 (binn_ntsm: the integral of ue
+// and the two BINN activities) and the largest observer state 9 (neso, leso:
+// z1^, z2^, z3^), 18 in all; 48 leaves headroom for richer plug-ins (filters,
+// adaptive gains) without touching this type. A fixed capacity keeps the state
+// on the stack, so the RK stages never allocate; build_scenario rejects a
+// plug-in combination that does not fit.
 constexpr int kMaxStateSize = 48;
 using StateVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStateSize, 1>;
 
@@ -35,12 +42,20 @@ struct DisturbanceEstimate {
   Vec3 tau_d_hat_dot = Vec3::Zero();
 };
 
-// Quantities a controller exposes for recording and metrics.
+// Quantities a controller exposes for recording and metrics. The named fields
+// are those every controller on the shared virtual law has (s1, s2 are the
+// trajectory columns of docs/mathematics.md section 10). `extra` holds up to
+// kMaxExtra controller-specific internals, in the order of
+// Controller::extra_diagnostic_names(). The capacity is fixed (no std::vector)
+// because compute() fills a ControlDiagnostics in every RK stage and must not
+// allocate; 4 covers binn_ntsm's 3 (Xu, Xv, b) with one to spare.
 struct ControlDiagnostics {
+  static constexpr int kMaxExtra = 4;
   double s1 = 0, s2 = 0;
   double alpha_u = 0, alpha_v = 0;
   double ue = 0, ve = 0;
   bool b_guarded = false;
+  std::array<double, kMaxExtra> extra{};
 };
 
 }  // namespace usv

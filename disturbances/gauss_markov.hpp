@@ -61,14 +61,14 @@ struct GaussMarkovParams {
   double h = 0.1;                 // s, grid step (> 0)
   std::optional<double> horizon;  // s; null: DisturbanceContext::horizon, else 3600
   std::string start = "stationary";  // "stationary" | "mean"
-  template <class V>
-  void visit(V& v) {
-    v("T", T);
-    v("sigma", sigma);
-    v("mu", mu);
-    v("h", h);
-    v("horizon", horizon);
-    v("start", start);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("T", self.T);
+    v("sigma", self.sigma);
+    v("mu", self.mu);
+    v("h", self.h);
+    v("horizon", self.horizon);
+    v("start", self.start);
   }
   void validate(const std::string& path) const;
 };

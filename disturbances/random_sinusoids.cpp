@@ -69,7 +69,7 @@ std::unique_ptr<Disturbance> RandomSinusoidsDisturbance::from_json(const json& j
     // Missing keys keep this channel's defaults.
     RandomSinusoidChannelParams cp = p.channel[c];
     ParamReader r(*cj, cpath);
-    cp.visit(r);
+    RandomSinusoidChannelParams::visit(cp, r);
     r.finish();
     cp.validate(cpath);
     p.channel[c] = cp;

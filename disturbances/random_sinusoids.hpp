@@ -44,12 +44,12 @@ struct RandomSinusoidChannelParams {
   std::vector<double> amplitude{1, 1};  // [min, max) of the term amplitude (N or N m), min >= 0
   std::vector<double> omega{0.1, 0.5};  // [min, max) of the angular frequency, rad/s, min >= 0
   double bias = 0.0;                   // constant offset (N or N m)
-  template <class V>
-  void visit(V& v) {
-    v("count", count);
-    v("amplitude", amplitude);
-    v("omega", omega);
-    v("bias", bias);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("count", self.count);
+    v("amplitude", self.amplitude);
+    v("omega", self.omega);
+    v("bias", self.bias);
   }
   void validate(const std::string& path) const;
 };

@@ -106,27 +106,27 @@ struct WaveSpectrumParams {
   Vec3 gain{0.8, 0.3, 0.7};          // per-channel calibration of the generic force model
   std::optional<double> table_step;  // s; null: auto (see above); 0: no table, exact sums
   std::optional<double> horizon;     // s, tabulated span; null: DisturbanceContext::horizon, else 3600
-  template <class V>
-  void visit(V& v) {
-    v("spectrum", spectrum);
-    v("hs", hs);
-    v("tp", tp);
-    v("gamma", gamma);
-    v("beta", beta);
-    v("heading", heading);
-    v("speed", speed);
-    v("N", N);
-    v("omega_min", omega_min);
-    v("omega_max", omega_max);
-    v("frequencies", frequencies);
-    v("rho", rho);
-    v("g", g);
-    v("length", length);
-    v("beam", beam);
-    v("draft", draft);
-    v("gain", gain);
-    v("table_step", table_step);
-    v("horizon", horizon);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("spectrum", self.spectrum);
+    v("hs", self.hs);
+    v("tp", self.tp);
+    v("gamma", self.gamma);
+    v("beta", self.beta);
+    v("heading", self.heading);
+    v("speed", self.speed);
+    v("N", self.N);
+    v("omega_min", self.omega_min);
+    v("omega_max", self.omega_max);
+    v("frequencies", self.frequencies);
+    v("rho", self.rho);
+    v("g", self.g);
+    v("length", self.length);
+    v("beam", self.beam);
+    v("draft", self.draft);
+    v("gain", self.gain);
+    v("table_step", self.table_step);
+    v("horizon", self.horizon);
   }
   void validate(const std::string& path) const;
   double omega_p() const;

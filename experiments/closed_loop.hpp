@@ -49,7 +49,7 @@ class ClosedLoop {
   const Scenario& scenario() const { return s_; }
 
  private:
-  const Scenario& s_;
+  Scenario s_;  // a copy: shares the immutable plug-ins, so the loop outlives its argument
   Vessel vessel_;
   int nc_, no_, n_;
 };

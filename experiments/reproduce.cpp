@@ -28,6 +28,7 @@ json paper(const std::string& name) {
 }
 
 // The controller section for a configuration, keeping the printed gains where they exist.
+// No section carries k1, k2, D: every controller tracks the scenario's `guidance`.
 json controller_section(const json& printed, const std::string& controller) {
   if (controller == "binn_ntsm") return printed;
   if (controller == "ntsm") {  // the ablation: the printed gains with exact derivatives
@@ -36,7 +37,7 @@ json controller_section(const json& printed, const std::string& controller) {
     c["derivatives"] = "exact";
     return c;
   }
-  return json{{"type", controller}};  // smc, nftsm: gains not printed; their documented defaults
+  return json{{"type", controller}};  // smc, nftsm: sliding gains not printed; their documented defaults
 }
 
 ReproductionRun make_run(const std::string& scenario, const std::string& config, json spec,
@@ -70,9 +71,10 @@ std::vector<ReproductionRun> reproduction_plan(const ReproduceOptions& opt) {
   for (const char* sc : {"straight", "circle"}) {
     for (const char* o : {"ndob", "leso", "ideal", "none"})
       plan.push_back(make_run(sc, std::string("binn_ntsm-") + o, scen[sc], "binn_ntsm", o, opt));
-    // Every paper-literal option at once: eq. 38 cross gains, eq. 42 coefficient, tau_d^ = J^-1 M d^.
+    // Every paper-literal option at once: eq. 38 cross gains (the guidance of this run alone),
+    // eq. 42 coefficient, tau_d^ = J^-1 M d^.
     ReproductionRun lit = make_run(sc, "binn_ntsm-paper_literal", scen[sc], "binn_ntsm", "neso", opt);
-    lit.spec["controller"]["eq38_cross_gains"] = "paper";
+    lit.spec["guidance"]["eq38_cross_gains"] = "paper";
     lit.spec["controller"]["eq42_coefficient"] = "paper";
     lit.spec["observer"]["tau_d_hat_form"] = "paper";
     plan.push_back(lit);

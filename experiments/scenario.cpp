@@ -3,19 +3,17 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace usv {
 
-template <>
-void SimulationParams::seed_visit<ParamWriter>(ParamWriter& v) {
-  v("seed", seed);
-}
-template <>
-void SimulationParams::seed_visit<ParamReader>(ParamReader& v) {
+void SimulationParams::seed_visit(const SimulationParams& self, ParamWriter& v) { v("seed", self.seed); }
+
+void SimulationParams::seed_visit(SimulationParams& self, ParamReader& v) {
   if (const json* j = v.find("seed")) {
     if (!j->is_number_unsigned() && !(j->is_number_integer() && j->get<long long>() >= 0))
       fail_key(v.path(), "seed", "must be a non-negative integer");
-    seed = j->get<std::uint64_t>();
+    self.seed = j->get<std::uint64_t>();
   }
 }
 
@@ -91,14 +89,15 @@ const json& section(const json& j, const char* key, const json& empty) {
 
 Scenario build_scenario(const json& j) {
   if (!j.is_object()) throw InputError("scenario: must be a JSON object");
-  static const char* kSections[] = {"description", "vessel", "reference", "disturbance", "initial",
-                                    "controller", "observer", "simulation", "metrics", "model_error"};
+  static const char* kSections[] = {"description", "vessel",   "reference",  "disturbance", "initial",    "guidance",
+                                    "controller",  "observer", "simulation", "metrics",     "model_error"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool ok = false;
     for (const char* s : kSections) ok = ok || it.key() == s;
     if (!ok)
       throw InputError(it.key() + ": unknown scenario section (known: description, vessel, reference, "
-                                  "disturbance, initial, controller, observer, simulation, metrics, model_error)");
+                                  "disturbance, initial, guidance, controller, observer, simulation, metrics, "
+                                  "model_error)");
   }
   const json empty = json::object();
   Scenario s;
@@ -115,12 +114,15 @@ Scenario build_scenario(const json& j) {
   s.reference = reference_registry().create(section(j, "reference", empty), "reference", NoContext{}, "straight");
   s.disturbance = disturbance_registry().create(section(j, "disturbance", empty), "disturbance",
                                                 DisturbanceContext{s.sim.seed, s.sim.t_final}, "none");
+  s.guidance = read_params<VirtualLawParams>(section(j, "guidance", empty), "guidance", false);
   s.controller = controller_registry().create(section(j, "controller", empty), "controller",
-                                              ControllerContext{s.nominal}, "binn_ntsm");
+                                              ControllerContext{s.nominal, s.guidance}, "binn_ntsm");
   s.observer = observer_registry().create(section(j, "observer", empty), "observer",
-                                          ObserverContext{s.nominal, s.disturbance.get()}, "neso");
+                                          ObserverContext{s.nominal, s.disturbance}, "neso");
   if (6 + s.controller->state_size() + s.observer->state_size() > kMaxStateSize)
     throw InputError("controller/observer: closed-loop state exceeds " + std::to_string(kMaxStateSize));
+  if (s.controller->extra_diagnostic_names().size() > static_cast<std::size_t>(ControlDiagnostics::kMaxExtra))
+    throw std::logic_error("controller: more extra diagnostics than ControlDiagnostics::kMaxExtra");
   return s;
 }
 
@@ -132,6 +134,7 @@ json Scenario::resolved() const {
   j["reference"] = reference->to_json();
   j["disturbance"] = disturbance->to_json();
   j["initial"] = write_params(initial);
+  j["guidance"] = write_params(guidance);
   j["controller"] = controller->to_json();
   j["observer"] = observer->to_json();
   j["simulation"] = write_params(sim);

@@ -20,8 +20,8 @@ namespace usv {
 struct InitialParams {
   Vec3 eta{0, 0, 0};  // [x m, y m, psi rad]
   Vec3 nu{0, 0, 0};   // [u m/s, v m/s, r rad/s]
-  template <class V>
-  void visit(V& v) { v("eta", eta); v("nu", nu); }
+  template <class Self, class V>
+  static void visit(Self& self, V& v) { v("eta", self.eta); v("nu", self.nu); }
   void validate(const std::string&) const {}
 };
 
@@ -35,16 +35,17 @@ struct SimulationParams {
   double control_period = 0.0;    // s: > 0 gives sampled-data control with ZOH
   double divergence_bound = 1e8;  // any |state| beyond this counts as diverged
   std::uint64_t seed = 0;         // for random disturbance families
-  template <class V>
-  void visit(V& v) {
-    v("t_final", t_final); v("dt", dt); v("integrator", integrator);
-    v("rtol", rtol); v("atol", atol); v("max_step", max_step);
-    v("output_interval", output_interval); v("control_period", control_period);
-    v("divergence_bound", divergence_bound);
-    seed_visit(v);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("t_final", self.t_final); v("dt", self.dt); v("integrator", self.integrator);
+    v("rtol", self.rtol); v("atol", self.atol); v("max_step", self.max_step);
+    v("output_interval", self.output_interval); v("control_period", self.control_period);
+    v("divergence_bound", self.divergence_bound);
+    seed_visit(self, v);
   }
-  template <class V>
-  void seed_visit(V& v);
+  // `seed` is a 64-bit unsigned integer, which the generic reader does not take.
+  static void seed_visit(SimulationParams& self, ParamReader& v);
+  static void seed_visit(const SimulationParams& self, ParamWriter& v);
   void validate(const std::string& path) const;
   long steps() const;            // t_final / dt, rounded
   long steps_per_output() const; // output_interval / dt (rk4)
@@ -52,12 +53,12 @@ struct SimulationParams {
 };
 
 struct MetricsParams {
-  double settling_band = 1.0;     // m, SPEC section 9
+  double settling_band = 1.0;     // m, docs/mathematics.md section 9
   double steady_fraction = 0.25;  // last fraction of the run for the steady-state RMS
   double velocity_band = 0.1;     // m/s, for the velocity-error settling time
-  template <class V>
-  void visit(V& v) {
-    v("settling_band", settling_band); v("steady_fraction", steady_fraction); v("velocity_band", velocity_band);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("settling_band", self.settling_band); v("steady_fraction", self.steady_fraction); v("velocity_band", self.velocity_band);
   }
   void validate(const std::string& path) const;
 };
@@ -66,22 +67,28 @@ struct MetricsParams {
 // the controller and observer keep the nominal `vessel` (the realistic case).
 struct ModelErrorParams {
   double m11 = 0, m22 = 0, m33 = 0, d11 = 0, d22 = 0, d33 = 0;
-  template <class V>
-  void visit(V& v) { v("m11", m11); v("m22", m22); v("m33", m33); v("d11", d11); v("d22", d22); v("d33", d33); }
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("m11", self.m11); v("m22", self.m22); v("m33", self.m33);
+    v("d11", self.d11); v("d22", self.d22); v("d33", self.d33);
+  }
   void validate(const std::string& path) const;
   VesselParams apply(const VesselParams& nominal) const;
 };
 
+// Copyable and cheap to copy: the plug-ins are immutable and thread-safe, so
+// copies share them (a tuner copies a base scenario and replaces one section).
 struct Scenario {
   std::string description;
   VesselParams nominal;        // section "vessel": the model the controller and observer use
   ModelErrorParams model_error;
   VesselParams vessel;         // the plant: nominal with model_error applied
-  std::unique_ptr<Reference> reference;
-  std::unique_ptr<Disturbance> disturbance;
+  std::shared_ptr<const Reference> reference;
+  std::shared_ptr<const Disturbance> disturbance;
   InitialParams initial;
-  std::unique_ptr<Controller> controller;
-  std::unique_ptr<Observer> observer;
+  VirtualLawParams guidance;   // section "guidance": the virtual law every controller tracks
+  std::shared_ptr<const Controller> controller;
+  std::shared_ptr<const Observer> observer;
   SimulationParams sim;
   MetricsParams metrics;
 

@@ -2,6 +2,8 @@
 // derivative (the upper bound of any observer), "none" hands over zero.
 #pragma once
 
+#include <memory>
+
 #include "disturbances/disturbance.hpp"
 #include "observers/observer.hpp"
 
@@ -9,7 +11,7 @@ namespace usv {
 
 class IdealObserver final : public Observer {
  public:
-  explicit IdealObserver(const Disturbance* truth) : truth_(truth) {}
+  explicit IdealObserver(std::shared_ptr<const Disturbance> truth) : truth_(std::move(truth)) {}
   int state_size() const override { return 0; }
   void init_state(const VesselState&, double*) const override {}
   void evaluate(double t, const VesselState&, const double*, DisturbanceEstimate& est, double*) const override {
@@ -20,7 +22,7 @@ class IdealObserver final : public Observer {
   json to_json() const override { return json{{"type", "ideal"}}; }
 
  private:
-  const Disturbance* truth_;
+  std::shared_ptr<const Disturbance> truth_;
 };
 
 class NoObserver final : public Observer {

@@ -26,9 +26,9 @@ struct LesoParams {
   std::string init = "measured";              // as neso: z2^(0) = J nu(0) or 0 ("zero")
   std::string tau_d_hat_form = "corrected";   // as neso: M J^T z3^ or "paper" J^-1 M z3^
 
-  template <class V>
-  void visit(V& v) {
-    v("omega0", omega0); v("init", init); v("tau_d_hat_form", tau_d_hat_form);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("omega0", self.omega0); v("init", self.init); v("tau_d_hat_form", self.tau_d_hat_form);
   }
   void validate(const std::string& path) const;
 };

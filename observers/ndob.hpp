@@ -25,8 +25,8 @@ namespace usv {
 struct NdobParams {
   Vec3 K{1.7, 1.7, 1.7};  // 1/s, per channel (SPEC section 7 default K = 1.7 I)
 
-  template <class V>
-  void visit(V& v) { v("K", K); }
+  template <class Self, class V>
+  static void visit(Self& self, V& v) { v("K", self.K); }
   void validate(const std::string& path) const;
 };
 

@@ -21,11 +21,11 @@ struct NesoParams {
   // tau_d^ = M J^T z3^ ("corrected", inverts d = J M^-1 tau_d) or J^-1 M z3^ ("paper").
   std::string tau_d_hat_form = "corrected";
 
-  template <class V>
-  void visit(V& v) {
-    v("gamma1", gamma1); v("gamma2", gamma2); v("gamma3", gamma3);
-    v("alpha2", alpha2); v("alpha3", alpha3); v("fal_delta", fal_delta);
-    v("init", init); v("tau_d_hat_form", tau_d_hat_form);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("gamma1", self.gamma1); v("gamma2", self.gamma2); v("gamma3", self.gamma3);
+    v("alpha2", self.alpha2); v("alpha3", self.alpha3); v("fal_delta", self.fal_delta);
+    v("init", self.init); v("tau_d_hat_form", self.tau_d_hat_form);
   }
   void validate(const std::string& path) const;
 };

@@ -15,7 +15,7 @@ class Disturbance;
 
 struct ObserverContext {
   VesselParams nominal;                     // model the observer is built on
-  const Disturbance* truth = nullptr;       // only the "ideal" observer reads it
+  std::shared_ptr<const Disturbance> truth;  // only the "ideal" observer reads it (and co-owns it)
 };
 
 class Observer {

@@ -23,11 +23,11 @@ struct VesselParams {
   std::optional<double> tau_u_max;  // N
   std::optional<double> tau_r_max;  // N m
 
-  template <class V>
-  void visit(V& v) {
-    v("m11", m11); v("m22", m22); v("m33", m33);
-    v("d11", d11); v("d22", d22); v("d33", d33);
-    v("tau_u_max", tau_u_max); v("tau_r_max", tau_r_max);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("m11", self.m11); v("m22", self.m22); v("m33", self.m33);
+    v("d11", self.d11); v("d22", self.d22); v("d33", self.d33);
+    v("tau_u_max", self.tau_u_max); v("tau_r_max", self.tau_r_max);
   }
   void validate(const std::string& path) const;
 };

@@ -13,10 +13,10 @@ struct CircleParams {
   double omega = 0.03;        // rad/s
   double phase = 0.0;         // rad
   int direction = 1;          // +1 or -1
-  template <class V>
-  void visit(V& v) {
-    v("cx", cx); v("cy", cy); v("radius", radius); v("omega", omega); v("phase", phase);
-    v("direction", direction);
+  template <class Self, class V>
+  static void visit(Self& self, V& v) {
+    v("cx", self.cx); v("cy", self.cy); v("radius", self.radius); v("omega", self.omega); v("phase", self.phase);
+    v("direction", self.direction);
   }
   void validate(const std::string& path) const;
 };

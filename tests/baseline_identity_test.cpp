@@ -25,12 +25,6 @@ struct SurfaceValues {
   double s1, s2, ue, ve_dot, b;
 };
 
-const VirtualLawParams& law_of(const Controller* c) {
-  if (const auto* s = dynamic_cast<const Smc*>(c)) return s->params().law;
-  if (const auto* n = dynamic_cast<const Nftsm*>(c)) return n->params().law;
-  throw std::logic_error("not a baseline controller");
-}
-
 // s1, s2 from the controller itself; ve' and b recomputed from the model.
 SurfaceValues surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
   StateVec dx(x.size());
@@ -39,7 +33,7 @@ SurfaceValues surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
   const auto& sc = loop.scenario();
   const auto& m = sc.nominal;
   const VesselState vs = vessel_state(x);
-  const VirtualLaw w = virtual_law(law_of(sc.controller.get()), vs, sc.reference->eval(t));
+  const VirtualLaw w = virtual_law(sc.controller->virtual_law_gains(), vs, sc.reference->eval(t));
   const Vec3 d = sc.disturbance->eval(t);
   const double u = vs.nu[0], v = vs.nu[1], r = vs.nu[2];
   const double v_dot = (-m.m11 * u * r - m.d22 * v + d[1]) / m.m22;

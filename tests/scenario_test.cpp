@@ -92,13 +92,15 @@ TEST(PaperScenarios, CircleRunsToEndAndResolvedScenarioReproducesItBitForBit) {
 
 TEST(PaperScenarios, ResolvedScenarioFillsEveryDefaultAndKeepsThePaperValues) {
   const json res = build_scenario(test::paper_scenario("paper_straight")).resolved();
-  for (const char* sec : {"vessel", "model_error", "reference", "disturbance", "initial", "controller", "observer",
-                          "simulation", "metrics"})
+  for (const char* sec : {"vessel", "model_error", "reference", "disturbance", "initial", "guidance", "controller",
+                          "observer", "simulation", "metrics"})
     EXPECT_TRUE(res.contains(sec)) << sec;
   EXPECT_EQ(res["controller"]["type"], "binn_ntsm");
   EXPECT_EQ(res["controller"]["lambda1"].get<double>(), 3e4);
   EXPECT_EQ(res["controller"]["derivatives"], "binn");
-  EXPECT_TRUE(res["controller"].contains("eq38_cross_gains"));
+  EXPECT_EQ(res["guidance"], json({{"k1", 1.3}, {"k2", 1.3}, {"D", 5.0}, {"eq38_cross_gains", "corrected"}}));
+  for (const char* key : {"k1", "k2", "D", "eq38_cross_gains"})  // no override in paper_straight
+    EXPECT_FALSE(res["controller"].contains(key)) << key;
   EXPECT_TRUE(res["controller"].contains("eq42_coefficient"));
   EXPECT_EQ(res["observer"]["type"], "neso");
   EXPECT_EQ(res["observer"]["init"], "measured");

@@ -29,7 +29,7 @@ SurfaceValues surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
   const auto* c = dynamic_cast<const BinnNtsm*>(sc.controller.get());
   const VesselState vs = vessel_state(x);
   const RefPoint ref = sc.reference->eval(t);
-  const VirtualLaw w = virtual_law(c->params().law, vs, ref);
+  const VirtualLaw w = virtual_law(c->virtual_law_gains(), vs, ref);
   const Vec3 d = sc.disturbance->eval(t);
   const double u = vs.nu[0], v = vs.nu[1], r = vs.nu[2];
   const double v_dot = (-m.m11 * u * r - m.d22 * v + d[1]) / m.m22;
