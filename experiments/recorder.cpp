@@ -12,10 +12,19 @@ const char* CsvRecorder::header() {
          "x_hat,y_hat,psi_hat,u_hat,v_hat,r_hat";
 }
 
-CsvRecorder::CsvRecorder(const std::string& path) : path_(path) {
+std::string CsvRecorder::header(const std::vector<std::string>& extra_names) {
+  std::string h = header();
+  for (const auto& n : extra_names) h += "," + n;
+  return h;
+}
+
+CsvRecorder::CsvRecorder(const std::string& path, std::vector<std::string> extra_names)
+    : path_(path), n_extra_(extra_names.size()) {
+  if (n_extra_ > static_cast<std::size_t>(ControlDiagnostics::kMaxExtra))
+    throw std::invalid_argument("CsvRecorder: more extra columns than ControlDiagnostics::kMaxExtra");
   f_ = std::fopen(path.c_str(), "wb");
   if (!f_) throw std::runtime_error("cannot write " + path);
-  std::fputs(header(), f_);
+  std::fputs(header(extra_names).c_str(), f_);
   std::fputc('\n', f_);
   line_.reserve(1024);
 }
@@ -57,6 +66,7 @@ void CsvRecorder::on_sample(const Sample& s) {
   const double nan = std::nan("");
   for (int i = 0; i < 3; ++i) put(line_, s.has_state_estimate ? s.eta_hat[i] : nan);
   for (int i = 0; i < 3; ++i) put(line_, s.has_state_estimate ? s.nu_hat[i] : nan);
+  for (std::size_t i = 0; i < n_extra_; ++i) put(line_, s.diag.extra[i]);
   line_ += '\n';
   std::fwrite(line_.data(), 1, line_.size(), f_);
 }

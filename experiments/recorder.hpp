@@ -1,9 +1,12 @@
-// Trajectory recorder: writes output samples as CSV (SPEC section 10 columns
-// first, then extras). Numbers use the shortest round-trip representation.
+// Trajectory recorder: writes output samples as CSV (docs/mathematics.md
+// section 10 columns first, then the fixed extras of header(), then one column
+// per extra diagnostic the controller names, Controller::extra_diagnostic_names()).
+// Numbers use the shortest round-trip representation.
 #pragma once
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "experiments/simulation.hpp"
 
@@ -11,18 +14,22 @@ namespace usv {
 
 class CsvRecorder final : public SampleSink {
  public:
-  explicit CsvRecorder(const std::string& path);  // throws std::runtime_error
+  // Throws std::runtime_error; at most ControlDiagnostics::kMaxExtra extra names
+  // (std::invalid_argument otherwise).
+  explicit CsvRecorder(const std::string& path, std::vector<std::string> extra_names = {});
   ~CsvRecorder() override;
   CsvRecorder(const CsvRecorder&) = delete;
   CsvRecorder& operator=(const CsvRecorder&) = delete;
   void on_sample(const Sample& s) override;
   void close();
-  static const char* header();
+  static const char* header();  // the columns every trajectory has
+  static std::string header(const std::vector<std::string>& extra_names);
 
  private:
   std::FILE* f_ = nullptr;
   std::string path_;
   std::string line_;
+  std::size_t n_extra_ = 0;
 };
 
 }  // namespace usv

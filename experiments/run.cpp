@@ -23,7 +23,7 @@ RunOutcome run_to_dir(const json& scenario_json, const std::string& out_dir, con
   ProgressFn progress;
   if (opt.progress) progress = [&bar](double t, double tf) { bar.update(t, tf); };
   if (opt.write_trajectory) {
-    CsvRecorder rec(out.staged("trajectory.csv"));
+    CsvRecorder rec(out.staged("trajectory.csv"), s.controller->extra_diagnostic_names());
     SinkFanout both({&rec, &metrics});
     r.status = run_simulation(s, both, progress);
     rec.close();
