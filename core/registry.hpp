@@ -1,5 +1,8 @@
-// A small name -> factory registry per plug-in family, filled by an explicit
-// register_builtins() call (static self-registration can be dropped by the linker).
+// A small name -> factory registry per plug-in family. Each family's registry
+// is a function-local static (e.g. controller_registry() in
+// controllers/registry.cpp) built with all its built-in plug-ins on first use:
+// thread-safe initialisation, and nothing depends on static self-registration,
+// which the linker may drop from a static library.
 #pragma once
 
 #include <functional>

@@ -1,4 +1,4 @@
-// Equations: see observers/ndob.hpp (SPEC section 7).
+// Equations: see observers/ndob.hpp (docs/mathematics.md section 7).
 #include "observers/ndob.hpp"
 
 namespace usv {
@@ -6,8 +6,8 @@ namespace usv {
 void NdobParams::validate(const std::string& path) const { require_positive(path, "K", K); }
 
 Ndob::Ndob(const NdobParams& p, const VesselParams& nominal) : p_(p), v_(nominal) {
-  m_ = {nominal.m11, nominal.m22, nominal.m33};
-  for (int i = 0; i < 3; ++i) km_[i] = p_.K[i] * m_[i];
+  mass_diag_ = {nominal.m11, nominal.m22, nominal.m33};
+  for (int i = 0; i < 3; ++i) km_[i] = p_.K[i] * mass_diag_[i];
 }
 
 void Ndob::init_state(const VesselState& x0, double* xo) const {

@@ -1,4 +1,4 @@
-// Nonlinear disturbance observer "ndob" in the body frame (SPEC section 7),
+// Nonlinear disturbance observer "ndob" in the body frame (docs/mathematics.md section 7),
 // for M nu' = -C(nu) nu - D nu + tau + tau_d (eq. 2-3):
 //   beta' = -K beta - K (-C(nu) nu - D nu + tau + K M nu)
 //   tau_d^ = beta + K M nu,          K = diag(K), beta(0) = -K M nu(0) (tau_d^(0) = 0).
@@ -23,7 +23,7 @@
 namespace usv {
 
 struct NdobParams {
-  Vec3 K{1.7, 1.7, 1.7};  // 1/s, per channel (SPEC section 7 default K = 1.7 I)
+  Vec3 K{1.7, 1.7, 1.7};  // 1/s, per channel (docs/mathematics.md section 7: K = 1.7 I)
 
   template <class Self, class V>
   static void visit(Self& self, V& v) { v("K", self.K); }
@@ -42,7 +42,7 @@ class Ndob final : public Observer {
 
  private:
   NdobParams p_;
-  Vec3 m_;   // diag M
+  Vec3 mass_diag_;  // diag M = (m11, m22, m33)
   Vec3 km_;  // diag K M
   VesselParams v_;
 };

@@ -1,7 +1,8 @@
 // Reference trajectories (x_d, y_d) with analytic derivatives (Assumption 2 of
 // the paper needs continuous first and second derivatives; the exact omega' of
-// the yaw law also needs the third). A new reference is one file plus one line
-// in register_references().
+// the yaw law also needs the third). A new reference is one file plus one
+// r.add(...) line in reference_registry() (references/registry.cpp), whose
+// function-local static registry is built on first use.
 #pragma once
 
 #include <memory>
