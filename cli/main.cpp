@@ -13,6 +13,7 @@
 #include "experiments/progress.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
+#include "integrators/integrator.hpp"
 #include "observers/observer.hpp"
 #include "references/reference.hpp"
 
@@ -31,8 +32,7 @@ int cmd_list() {
   print_family("disturbances", usv::disturbance_registry());
   print_family("controllers", usv::controller_registry());
   print_family("observers", usv::observer_registry());
-  std::printf("integrators:\n  %-12s %s\n  %-12s %s\n", "rk4", "fixed-step 4th-order Runge-Kutta (simulation.dt)",
-              "dp5", "adaptive Dormand-Prince 5(4), simulation.rtol/atol (the open counterpart of ode45)");
+  print_family("integrators", usv::integrator_registry());
   return kExitOk;
 }
 

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
+
+#include "integrators/integrator.hpp"
 
 namespace usv {
 
@@ -29,8 +32,12 @@ bool is_multiple(double a, double b) {
 void SimulationParams::validate(const std::string& path) const {
   require_positive(path, "t_final", t_final);
   require_positive(path, "dt", dt);
-  require_one_of(path, "integrator", integrator, {"rk4", "dp5"});
+  if (!integrator_registry().contains(integrator))
+    fail_key(path, "integrator", "unknown integrator \"" + integrator + "\" (known: " +
+                                     integrator_registry().names_joined() + ")");
   require_positive(path, "rtol", rtol);
+  if (rtol < 100 * std::numeric_limits<double>::epsilon())
+    fail_key(path, "rtol", "must be at least 100 machine epsilons, 2.2e-14 (got " + format_number(rtol) + ")");
   require_positive(path, "atol", atol);
   require_positive(path, "max_step", max_step);
   require_positive(path, "output_interval", output_interval);

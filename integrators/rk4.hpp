@@ -3,14 +3,22 @@
 // step allocates nothing.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/types.hpp"
+#include "integrators/integrator.hpp"
 
 namespace usv {
 
 template <class Vec = StateVec>
 struct Rk4Workspace {
   Vec k2, k3, k4, tmp;
-  explicit Rk4Workspace(int n) : k2(n), k3(n), k4(n), tmp(n) {}
+  Rk4Workspace() = default;
+  explicit Rk4Workspace(int n) { resize(n); }
+  void resize(int n) {
+    for (Vec* v : {&k2, &k3, &k4, &tmp}) v->setZero(n);
+  }
 };
 
 // Advances x from t to t + h given k1 = f(t, x) (the caller evaluates the first
@@ -26,5 +34,48 @@ void rk4_step(F&& f, double t, double h, Vec& x, const Vec& k1, Rk4Workspace<Vec
   f(t + h, w.tmp, w.k4);
   x += (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
 }
+
+// simulation.integrator = "rk4": fixed steps dt on the grid t_n = t0 + n dt up to
+// t_N, N = round(t_final / dt) (validated to be a whole multiple). Dense output
+// gives the grid node nearest the requested instant (outputs lie on the grid).
+class Rk4Stepper final : public Stepper {
+ public:
+  explicit Rk4Stepper(const IntegratorSettings& s) : dt_(s.dt), n_end_(std::lround(s.t_final / s.dt)) {}
+  void initialise(const OdeSystem& f, double t0, const StateVec& x0) override {
+    f_ = &f;
+    t0_ = t0;
+    n_ = 0;
+    x_ = x0;
+    x_prev_ = x0;
+    ws_.resize(static_cast<int>(x0.size()));
+  }
+  StepResult step(const StateVec& f0) override {
+    const double t = time(n_);
+    x_prev_ = x_;
+    const OdeSystem& f = *f_;
+    rk4_step([&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); }, t, dt_, x_, f0, ws_);
+    ++n_;
+    return StepResult{true, t, time(n_), {}};
+  }
+  double t() const override { return time(n_); }
+  const StateVec& x() const override { return x_; }
+  bool finished() const override { return n_ >= n_end_; }
+  double grid() const override { return dt_; }
+  double dense_output(double t, StateVec& x) const override {
+    const bool at_start = n_ > 0 && std::fabs(t - time(n_ - 1)) < std::fabs(t - time(n_));
+    x = at_start ? x_prev_ : x_;
+    return at_start ? time(n_ - 1) : time(n_);
+  }
+
+ private:
+  double time(long n) const { return t0_ + n * dt_; }
+  double dt_;
+  long n_end_;
+  const OdeSystem* f_ = nullptr;
+  double t0_ = 0;
+  long n_ = 0;
+  StateVec x_, x_prev_;
+  Rk4Workspace<StateVec> ws_;
+};
 
 }  // namespace usv
