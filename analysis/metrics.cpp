@@ -5,43 +5,46 @@
 namespace usv {
 
 namespace {
-double position_error(const Sample& s) {
-  const double xe = s.x.eta[0] - s.ref.xd, ye = s.x.eta[1] - s.ref.yd;
-  return std::sqrt(xe * xe + ye * ye);
-}
+double sq(double v) { return v * v; }
 }  // namespace
 
-void MetricsAccumulator::on_sample(const Sample& s) {
-  const double ep = position_error(s);
-  ++samples_;
+void MetricsAccumulator::on_step(const StepInfo& s) {
+  const double ep = s.ep;
   if (!have_prev_) {
     t0_ = s.t;
     have_prev_ = true;
     peak_tau_ = s.tau.cwiseAbs();
   } else {
-    const double h = s.t - prev_.t;
-    const double t_a = prev_.t, t_b = s.t;
-    iae_ += 0.5 * h * (prev_ep_ + ep);
-    ise_ += 0.5 * h * (prev_ep_ * prev_ep_ + ep * ep);
-    itae_ += 0.5 * h * (t_a * prev_ep_ + t_b * ep);
-    iae_ue_ += 0.5 * h * (std::fabs(prev_.diag.ue) + std::fabs(s.diag.ue));
-    iae_ve_ += 0.5 * h * (std::fabs(prev_.diag.ve) + std::fabs(s.diag.ve));
+    const StepInfo& a = prev_;
+    const double h = s.t - a.t;
+    iae_ += 0.5 * h * (a.ep + ep);
+    ise_ += 0.5 * h * (sq(a.ep) + sq(ep));
+    itae_ += 0.5 * h * (a.t * a.ep + s.t * ep);
+    iae_ue_ += 0.5 * h * (std::fabs(a.ue) + std::fabs(s.ue));
+    iae_ve_ += 0.5 * h * (std::fabs(a.ve) + std::fabs(s.ve));
     for (int i = 0; i < 3; ++i) {
-      effort_[i] += 0.5 * h * (prev_.tau[i] * prev_.tau[i] + s.tau[i] * s.tau[i]);
-      chattering_[i] += std::fabs(s.tau[i] - prev_.tau[i]);
-      const double ea = prev_.tau_d_hat[i] - prev_.tau_d[i], eb = s.tau_d_hat[i] - s.tau_d[i];
-      dist_se_[i] += 0.5 * h * (ea * ea + eb * eb);
-      dist_sq_[i] += 0.5 * h * (prev_.tau_d[i] * prev_.tau_d[i] + s.tau_d[i] * s.tau_d[i]);
+      effort_[i] += 0.5 * h * (sq(a.tau[i]) + sq(s.tau[i]));
+      chattering_[i] += std::fabs(s.tau[i] - a.tau[i]);
+      dist_se_[i] += 0.5 * h * (sq(a.tau_d_hat[i] - a.tau_d_lumped[i]) + sq(s.tau_d_hat[i] - s.tau_d_lumped[i]));
+      dist_se_ext_[i] += 0.5 * h * (sq(a.tau_d_hat[i] - a.tau_d[i]) + sq(s.tau_d_hat[i] - s.tau_d[i]));
+      dist_sq_[i] += 0.5 * h * (sq(a.tau_d_lumped[i]) + sq(s.tau_d_lumped[i]));
     }
-    if (t_a >= steady_start_ - 1e-12) {
-      ise_steady_ += 0.5 * h * (prev_ep_ * prev_ep_ + ep * ep);
-      steady_duration_ += h;
+    // The steady window [steady_start, end]: an interval straddling its start
+    // contributes the part after it, with e_p^2 interpolated linearly there.
+    if (s.t > steady_start_) {
+      double ta = a.t, e2a = sq(a.ep);
+      if (ta < steady_start_) {
+        e2a += (sq(ep) - e2a) * (steady_start_ - ta) / h;
+        ta = steady_start_;
+      }
+      ise_steady_ += 0.5 * (s.t - ta) * (e2a + sq(ep));
+      steady_duration_ += s.t - ta;
     }
-    sat_time_ += 0.5 * h * (double(prev_.saturated) + double(s.saturated));
+    sat_time_ += 0.5 * h * (double(a.saturated) + double(s.saturated));
     duration_ = s.t - t0_;
   }
   peak_tau_ = peak_tau_.cwiseMax(s.tau.cwiseAbs());
-  // Settling: the latest sample outside the band resets the candidate.
+  // Settling: the latest node outside the band resets the candidate.
   if (ep >= band_) {
     settled_candidate_valid_ = false;
   } else if (!settled_candidate_valid_) {
@@ -51,7 +54,7 @@ void MetricsAccumulator::on_sample(const Sample& s) {
   } else {
     peak_since_ = std::max(peak_since_, ep);
   }
-  const double ev = std::hypot(s.diag.ue, s.diag.ve);
+  const double ev = std::hypot(s.ue, s.ve);
   if (ev >= vband_) {
     vel_settled_ = false;
   } else if (!vel_settled_) {
@@ -60,7 +63,6 @@ void MetricsAccumulator::on_sample(const Sample& s) {
   }
   final_ep_ = ep;
   prev_ = s;
-  prev_ep_ = ep;
 }
 
 RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
@@ -90,11 +92,12 @@ RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
     const M rms[3] = {M::dist_rms_u, M::dist_rms_v, M::dist_rms_r};
     for (int i = 0; i < 3; ++i) {
       r[err[i]] = std::sqrt(dist_se_[i] / T);
-      r[ext[i]] = std::sqrt(dist_se_[i] / T);
+      r[ext[i]] = std::sqrt(dist_se_ext_[i] / T);
       r[rms[i]] = std::sqrt(dist_sq_[i] / T);
     }
   }
-  r[M::rms_ep_steady] = steady_duration_ > 0 ? std::sqrt(ise_steady_ / steady_duration_) : r[M::rms_ep];
+  // Null when the run ended (diverged) before the steady window began.
+  if (steady_duration_ > 0) r[M::rms_ep_steady] = std::sqrt(ise_steady_ / steady_duration_);
   if (vel_settled_) r[M::settling_time_velocity] = vel_settle_time_;
   if (settled_candidate_valid_) {
     r[M::settling_time] = settle_time_;
@@ -111,13 +114,13 @@ namespace {
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 }  // namespace
 
-json metrics_json(const RunMetrics& m, const RunStatus& st, const Scenario& s) {
+json metrics_json(const RunMetrics& m, const RunStatus& st, double settling_band, double velocity_band) {
   json j;
   j["diverged"] = st.diverged;
   j["diverged_time"] = st.diverged ? json(st.diverged_time) : json(nullptr);
   if (st.diverged) j["diverged_reason"] = st.diverged_reason;
-  j["settling_band"] = s.metrics.settling_band;
-  j["velocity_band"] = s.metrics.velocity_band;
+  j["settling_band"] = settling_band;
+  j["velocity_band"] = velocity_band;
   for (const auto& d : metric_schema()) {
     const double v = m[d.id];
     // Counts stay integers in the JSON.

@@ -1,5 +1,7 @@
 #include "experiments/closed_loop.hpp"
 
+#include <cmath>
+
 namespace usv {
 
 ClosedLoop::ClosedLoop(const Scenario& s)
@@ -30,6 +32,14 @@ Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec,
   const Vec3 tau = vessel_.apply_limits(tau_cmd);
   s_.observer->add_input(vs, tau, xo, xo_dot);
   if (info) {
+    info->t = t;
+    const double xe = vs.eta[0] - ref.xd, ye = vs.eta[1] - ref.yd;
+    info->ep = std::sqrt(xe * xe + ye * ye);
+    info->ue = diag.ue;
+    info->ve = diag.ve;
+    info->tau = tau;
+    info->tau_d_hat = est.tau_d_hat;
+    info->saturated = vessel_.saturated(tau_cmd);
     info->b_guarded = diag.b_guarded;
     info->command_finite = tau_cmd.allFinite();
   }
@@ -48,17 +58,22 @@ Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec,
   return tau;
 }
 
-void ClosedLoop::plant_derivative(double t, const StateVec& x, const Vec3& tau, StateVec& dx) const {
+void ClosedLoop::plant_derivative(double t, const StateVec& x, const Vec3& tau, StateVec& dx, StepInfo* info) const {
   const VesselState vs = vessel_state(x);
+  const Vec3 tau_d = s_.disturbance->eval(t);
   Vec3 eta_dot, nu_dot;
-  vessel_.derivative(vs, tau, s_.disturbance->eval(t), eta_dot, nu_dot);
+  vessel_.derivative(vs, tau, tau_d, eta_dot, nu_dot);
   dx.segment<3>(0) = eta_dot;
   dx.segment<3>(3) = nu_dot;
+  if (info) {
+    info->tau_d = tau_d;
+    info->tau_d_lumped = lumped_disturbance(s_.nominal, vessel_.params(), vs.nu, nu_dot, tau_d);
+  }
 }
 
 void ClosedLoop::derivative(double t, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
   const Vec3 tau = control(t, x, dx, rec, info);
-  plant_derivative(t, x, tau, dx);
+  plant_derivative(t, x, tau, dx, info);
 }
 
 }  // namespace usv

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "experiments/simulation.hpp"
+#include "core/sample.hpp"
 
 namespace usv {
 

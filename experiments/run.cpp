@@ -32,7 +32,7 @@ RunOutcome run_to_dir(const json& scenario_json, const std::string& out_dir, con
   }
   bar.finish();
   r.metrics = metrics.result(r.status);
-  r.metrics_json = metrics_json(r.metrics, r.status, s);
+  r.metrics_json = metrics_json(r.metrics, r.status, s.metrics.settling_band, s.metrics.velocity_band);
   out.write_json("metrics.json", r.metrics_json);
   out.write_json("scenario.json", r.resolved_scenario);
   out.commit();
@@ -44,7 +44,7 @@ RunOutcome run_in_memory(const Scenario& s) {
   MetricsAccumulator metrics = make_metrics(s);
   r.status = run_simulation(s, metrics);
   r.metrics = metrics.result(r.status);
-  r.metrics_json = metrics_json(r.metrics, r.status, s);
+  r.metrics_json = metrics_json(r.metrics, r.status, s.metrics.settling_band, s.metrics.velocity_band);
   r.resolved_scenario = s.resolved();
   return r;
 }

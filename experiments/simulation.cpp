@@ -2,13 +2,17 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 
-#include "integrators/dormand_prince.hpp"
-#include "integrators/rk4.hpp"
+#include "experiments/closed_loop.hpp"
+#include "integrators/integrator.hpp"
+#include "integrators/sampled_data.hpp"
 
 namespace usv {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 // NaN/Inf or a state beyond the sane bound. Returns the offending index or -1.
 int divergence_index(const StateVec& x, double bound) {
@@ -23,179 +27,209 @@ std::string divergence_reason(const StateVec& x, int i) {
   return std::isfinite(x[i]) ? what + " beyond divergence_bound" : what + " is not finite";
 }
 
-bool finite(const Vec3& v) { return v.allFinite(); }
-
 void mark_diverged(RunStatus& st, double t, std::string why) {
   st.diverged = true;
   st.diverged_time = t;
   st.diverged_reason = std::move(why);
 }
 
-void run_rk4(const ClosedLoop& loop, const SimulationParams& sp, SampleSink& sink, const ProgressFn& progress,
-             RunStatus& st) {
-  const long N = sp.steps(), m = sp.steps_per_output();
-  const double dt = sp.dt;
-  StateVec x = loop.initial_state();
-  StateVec k1(loop.size());
-  Rk4Workspace<StateVec> ws(loop.size());
-  Sample smp;
-  auto f = [&loop](double t, const StateVec& y, StateVec& dy) { loop.derivative(t, y, dy); };
-  const long progress_every = std::max(1L, N / 100);
-  for (long n = 0;; ++n) {
-    const double t = n * dt;
-    const bool record = n % m == 0 || n == N;
-    StepInfo info;
-    loop.derivative(t, x, k1, record ? &smp : nullptr, &info);
-    if (!info.command_finite || !k1.allFinite()) {
-      mark_diverged(st, t, "control input or state derivative is not finite");
-      return;
-    }
-    st.t_end = t;
-    if (record) {
-      sink.on_sample(smp);
-      ++st.samples;
-    }
-    if (n == N) return;
-    if (info.b_guarded) ++st.b_guarded_steps;
-    rk4_step(f, t, dt, x, k1, ws);
-    ++st.steps;
-    if (int i = divergence_index(x, sp.divergence_bound); i >= 0) {
-      mark_diverged(st, (n + 1) * dt, divergence_reason(x, i));
-      return;
-    }
-    if (progress && n % progress_every == 0) progress(t, sp.t_final);
-  }
-}
+// How the closed loop is evaluated: the system the integrator advances, the
+// evaluation at a node, and the output sample at a dense-output instant.
+class LoopModel : public OdeSystem {
+ public:
+  explicit LoopModel(const ClosedLoop& loop) : loop_(loop), scratch_(loop.size()) {}
+  // At the node (t, x): f = the derivative the next step starts from, info = the
+  // node record, rec (if given) = the output sample there. `last`: no step follows.
+  virtual void node(double t, const StateVec& x, StateVec& f, StepInfo& info, Sample* rec, bool last) = 0;
+  virtual void output(double t, const StateVec& x, Sample& rec) const = 0;
 
-// Sampled-data control: at t_k = k T the controller and observer are evaluated
-// on the measured state, tau is held (ZOH) over [t_k, t_k + T) while the vessel
-// is integrated by RK4 with dt, and the controller/observer states advance by
-// forward Euler, xc[k+1] = xc[k] + T f_c(t_k, x_k). First order in T: the run
-// converges to the continuous-time loop as T -> 0.
-void run_sampled(const ClosedLoop& loop, const SimulationParams& sp, SampleSink& sink,
-                 const ProgressFn& progress, RunStatus& st) {
-  const long N = sp.steps(), m = sp.steps_per_output(), kc = sp.steps_per_control();
-  const double dt = sp.dt, T = kc * dt;
-  const int n_all = loop.size();
-  StateVec x = loop.initial_state();
-  StateVec k1(n_all), cdx(n_all);
-  Rk4Workspace<StateVec> ws(n_all);
-  Sample ctrl;  // the latest control sample
-  Vec3 tau_held = Vec3::Zero();
-  auto f = [&](double t, const StateVec& y, StateVec& dy) {
-    loop.plant_derivative(t, y, tau_held, dy);
-    dy.tail(n_all - 6).setZero();
-  };
-  const long progress_every = std::max(1L, N / 100);
-  for (long n = 0;; ++n) {
-    const double t = n * dt;
-    if (n % kc == 0 && n < N) {
-      cdx.setZero();
-      tau_held = loop.control(t, x, cdx, &ctrl);
-      if (!finite(ctrl.tau_cmd) || !cdx.allFinite()) {
-        mark_diverged(st, t, "control input is not finite");
-        return;
-      }
-      if (ctrl.diag.b_guarded) ++st.b_guarded_steps;
-      x.tail(n_all - 6) += T * cdx.tail(n_all - 6);
-    }
-    st.t_end = t;
-    if (n % m == 0 || n == N) {
-      Sample smp = ctrl;
-      smp.t = t;
-      smp.x = vessel_state(x);
-      smp.ref = loop.scenario().reference->eval(t);
-      smp.tau_d = loop.scenario().disturbance->eval(t);
-      sink.on_sample(smp);
-      ++st.samples;
-    }
-    if (n == N) return;
-    f(t, x, k1);
-    rk4_step(f, t, dt, x, k1, ws);
-    ++st.steps;
-    if (int i = divergence_index(x, sp.divergence_bound); i >= 0) {
-      mark_diverged(st, (n + 1) * dt, divergence_reason(x, i));
-      return;
-    }
-    if (progress && n % progress_every == 0) progress(t, sp.t_final);
-  }
-}
+ protected:
+  const ClosedLoop& loop_;
+  mutable StateVec scratch_;
+};
 
-void run_dp5(const ClosedLoop& loop, const SimulationParams& sp, SampleSink& sink, const ProgressFn& progress,
-             RunStatus& st) {
-  Dp5Options o;
-  o.rtol = sp.rtol;
-  o.atol = sp.atol;
-  StateVec x = loop.initial_state();
-  StateVec k1(loop.size());
-  Dp5Workspace<StateVec> ws(loop.size());
-  Sample smp;
-  auto f = [&loop](double t, const StateVec& y, StateVec& dy) { loop.derivative(t, y, dy); };
-  double t = 0.0, h = std::min(sp.dt, sp.max_step);
-  long j = 0;  // index of the next output instant j * output_interval
-  const double eps = 1e-12 * std::max(1.0, sp.t_final);
-  double next_progress = 0.0;
-  loop.derivative(t, x, k1, &smp);
-  sink.on_sample(smp);
-  ++st.samples;
-  ++j;
-  while (t < sp.t_final - eps) {
-    const double t_out = std::min(j * sp.output_interval, sp.t_final);
-    const double h_try = std::min({h, sp.max_step, t_out - t});
-    double h_next = h_try;
-    if (dp5_step(f, t, h_try, x, k1, ws, o, h_next)) {
-      t = (std::fabs(t + h_try - t_out) <= eps) ? t_out : t + h_try;
-      ++st.steps;
-      if (int i = divergence_index(x, sp.divergence_bound); i >= 0) {
-        mark_diverged(st, t, divergence_reason(x, i));
-        return;
-      }
-      loop.derivative(t, x, k1, &smp);
-      if (!finite(smp.tau_cmd) || !k1.allFinite()) {
-        mark_diverged(st, t, "control input or state derivative is not finite");
-        return;
-      }
-      if (smp.diag.b_guarded) ++st.b_guarded_steps;
-      st.t_end = t;
-      if (t == t_out) {
-        sink.on_sample(smp);
-        ++st.samples;
-        ++j;
-      }
-      // Keep a clipped step from shrinking the controller's step proposal.
-      h = (h_try < h && t == t_out) ? std::max(h_next, h) : h_next;
+// Continuous time: controller and observer in every stage.
+class ContinuousModel final : public LoopModel {
+ public:
+  using LoopModel::LoopModel;
+  void derivative(double t, const StateVec& x, StateVec& dx) const override { loop_.derivative(t, x, dx); }
+  void node(double t, const StateVec& x, StateVec& f, StepInfo& info, Sample* rec, bool) override {
+    loop_.derivative(t, x, f, rec, &info);
+  }
+  void output(double t, const StateVec& x, Sample& rec) const override { loop_.derivative(t, x, scratch_, &rec); }
+};
+
+// Sampled data: the controller and observer run at the nodes t_k = k T on the
+// measured state; their input is held over the period and recorded outputs
+// carry the latest control sample. At the last node the loop is evaluated for
+// the node record only (no input is applied after it).
+class SampledModel final : public LoopModel {
+ public:
+  using LoopModel::LoopModel;
+  void derivative(double t, const StateVec& x, StateVec& dx) const override {
+    loop_.plant_derivative(t, x, tau_held_, dx);
+    dx.tail(dx.size() - 6).setZero();
+  }
+  void node(double t, const StateVec& x, StateVec& f, StepInfo& info, Sample* rec, bool last) override {
+    f.setZero();
+    if (last) {
+      const Vec3 tau = loop_.control(t, x, f, nullptr, &info);
+      loop_.plant_derivative(t, x, tau, f, &info);
     } else {
-      ++st.rejected_steps;
-      h = h_next;
-      if (h < o.h_min) {
-        mark_diverged(st, t, "dp5 step size underflow");
-        return;
-      }
+      tau_held_ = loop_.control(t, x, f, &ctrl_, &info);
+      loop_.plant_derivative(t, x, tau_held_, f, &info);
     }
-    if (progress && t >= next_progress) {
-      progress(t, sp.t_final);
-      next_progress = t + sp.t_final / 100;
+    if (rec) output(t, x, *rec);
+  }
+  void output(double t, const StateVec& x, Sample& rec) const override {
+    rec = ctrl_;
+    rec.t = t;
+    rec.x = vessel_state(x);
+    rec.ref = loop_.scenario().reference->eval(t);
+    rec.tau_d = loop_.scenario().disturbance->eval(t);
+  }
+
+ private:
+  Vec3 tau_held_ = Vec3::Zero();
+  Sample ctrl_;  // the latest control sample
+};
+
+// The output instants: k output_interval and t_final. On a fixed grid they are
+// grid nodes (exactly n * grid, every round(output_interval / grid) nodes).
+class OutputSchedule {
+ public:
+  OutputSchedule(const SimulationParams& sp, double grid)
+      : grid_(grid), interval_(sp.output_interval), t_final_(sp.t_final) {
+    if (grid_ > 0) {
+      n_end_ = std::lround(sp.t_final / grid_);
+      every_ = std::max(1L, std::lround(sp.output_interval / grid_));
+    }
+    eps_ = 1e-12 * std::max(1.0, sp.t_final);
+    set();
+  }
+  bool pending() const { return pending_; }
+  double time() const { return t_; }
+  void advance() {
+    if (last_) pending_ = false;
+    ++j_;
+    set();
+  }
+
+ private:
+  void set() {
+    if (grid_ > 0) {
+      const long n = j_ * every_;
+      last_ = n >= n_end_;
+      t_ = static_cast<double>(last_ ? n_end_ : n) * grid_;
+    } else {
+      const double t = static_cast<double>(j_) * interval_;
+      last_ = !(t < t_final_ - eps_);
+      t_ = last_ ? t_final_ : t;
     }
   }
+  double grid_, interval_, t_final_, eps_ = 0, t_ = 0;
+  long n_end_ = 0, every_ = 1, j_ = 0;
+  bool last_ = false, pending_ = true;
+};
+
+IntegratorSettings integrator_settings(const SimulationParams& sp) {
+  IntegratorSettings s;
+  s.t_final = sp.t_final;
+  s.dt = sp.dt;
+  s.rtol = sp.rtol;
+  s.atol = sp.atol;
+  s.max_step = sp.max_step;
+  return s;
 }
 
 }  // namespace
 
 RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& progress) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
+  Clock::duration excluded{};  // time inside the sink's on_sample and the progress callback
+  const SimulationParams& sp = s.sim;
   ClosedLoop loop(s);
   RunStatus st;
-  if (int i = divergence_index(loop.initial_state(), s.sim.divergence_bound); i >= 0)
-    mark_diverged(st, 0.0, "initial " + divergence_reason(loop.initial_state(), i));
-  else if (s.sim.integrator == "dp5")
-    run_dp5(loop, s.sim, sink, progress, st);
-  else if (s.sim.control_period > 0)
-    run_sampled(loop, s.sim, sink, progress, st);
-  else
-    run_rk4(loop, s.sim, sink, progress, st);
-  st.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (progress) progress(st.t_end, s.sim.t_final);
-  return st;
+  auto finish = [&] {
+    st.wall_seconds = std::chrono::duration<double>(Clock::now() - start - excluded).count();
+    if (progress) progress(st.t_end, sp.t_final);
+    return st;
+  };
+  const StateVec x0 = loop.initial_state();
+  if (int i = divergence_index(x0, sp.divergence_bound); i >= 0) {
+    mark_diverged(st, 0.0, "initial " + divergence_reason(x0, i));
+    return finish();
+  }
+
+  std::unique_ptr<LoopModel> model;
+  std::unique_ptr<Stepper> stepper;
+  if (sp.control_period > 0) {
+    model = std::make_unique<SampledModel>(loop);
+    stepper = std::make_unique<SampledDataStepper>(integrator_settings(sp), sp.steps_per_control(), 6);
+  } else {
+    model = std::make_unique<ContinuousModel>(loop);
+    stepper = integrator_registry().create(json{{"type", sp.integrator}}, "simulation", integrator_settings(sp),
+                                           "rk4");
+  }
+  stepper->initialise(*model, 0.0, x0);
+  OutputSchedule out(sp, stepper->grid());
+
+  StateVec f(loop.size()), xo(loop.size());
+  StepInfo info;
+  Sample smp;
+  auto emit = [&](const Sample& x) {
+    const auto t0 = Clock::now();
+    sink.on_sample(x);
+    excluded += Clock::now() - t0;
+    ++st.samples;
+    out.advance();
+  };
+  // The node evaluation, its checks, its output sample and its record: one place.
+  auto visit_node = [&](double t, const StateVec& x) {
+    const bool record = out.pending() && out.time() == t;
+    model->node(t, x, f, info, record ? &smp : nullptr, stepper->finished());
+    if (!info.command_finite || !f.allFinite()) {
+      mark_diverged(st, t, "control input or state derivative is not finite");
+      return false;
+    }
+    st.t_end = t;
+    if (record) emit(smp);
+    sink.on_step(info);
+    return true;
+  };
+
+  double next_progress = 0.0;
+  if (visit_node(0.0, x0)) {
+    while (!stepper->finished()) {
+      const bool guarded = info.b_guarded;  // the control evaluation at this step's start
+      const StepResult r = stepper->step(f);
+      if (!r.ok) {
+        mark_diverged(st, r.t0, r.error);
+        break;
+      }
+      ++st.steps;
+      if (guarded) ++st.b_guarded_steps;
+      const StateVec& x = stepper->x();
+      if (int i = divergence_index(x, sp.divergence_bound); i >= 0) {
+        mark_diverged(st, r.t1, divergence_reason(x, i));
+        break;
+      }
+      while (out.pending() && out.time() < r.t1) {
+        const double t_out = stepper->dense_output(out.time(), xo);
+        model->output(t_out, xo, smp);
+        emit(smp);
+      }
+      if (!visit_node(r.t1, x)) break;
+      if (progress && r.t1 >= next_progress) {
+        const auto t0 = Clock::now();
+        progress(r.t1, sp.t_final);
+        excluded += Clock::now() - t0;
+        next_progress = r.t1 + sp.t_final / 100;
+      }
+    }
+  }
+  st.rejected_steps = stepper->rejected_steps();
+  return finish();
 }
 
 }  // namespace usv

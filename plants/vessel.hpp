@@ -40,6 +40,26 @@ inline Mat3 rotation(double psi) {
   return J;
 }
 
+// The lumped disturbance an observer built on the `nominal` model can estimate when
+// the vessel is really `plant` (docs/mathematics.md section 9.2): the body-frame
+// force that makes the nominal model reproduce the plant's true acceleration nu',
+//   tau_lumped = M_n nu' + C_n(nu) nu + D_n nu - tau
+//              = tau_d + (M_n - M_p) nu' + (C_n(nu) - C_p(nu)) nu + (D_n - D_p) nu
+// (the second line by eq. 2 of the plant, M_p nu' = -C_p nu - D_p nu + tau + tau_d),
+// with C(nu) nu = [-m22 v r, m11 u r, (m22 - m11) u v]. Written as tau_d plus the
+// model-error terms, so that without model error it is tau_d bit for bit.
+inline Vec3 lumped_disturbance(const VesselParams& nominal, const VesselParams& plant, const Vec3& nu,
+                               const Vec3& nu_dot, const Vec3& tau_d) {
+  const double dm11 = nominal.m11 - plant.m11, dm22 = nominal.m22 - plant.m22, dm33 = nominal.m33 - plant.m33;
+  const double dd11 = nominal.d11 - plant.d11, dd22 = nominal.d22 - plant.d22, dd33 = nominal.d33 - plant.d33;
+  const double u = nu[0], v = nu[1], r = nu[2];
+  Vec3 out;
+  out[0] = tau_d[0] + (dm11 * nu_dot[0] - dm22 * v * r + dd11 * u);
+  out[1] = tau_d[1] + (dm22 * nu_dot[1] + dm11 * u * r + dd22 * v);
+  out[2] = tau_d[2] + (dm33 * nu_dot[2] + (dm22 - dm11) * u * v + dd33 * r);
+  return out;
+}
+
 // The vessel, immutable: one instance serves every thread.
 class Vessel {
  public:

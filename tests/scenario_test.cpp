@@ -57,7 +57,7 @@ void expect_runs_to_end_and_round_trips(const std::string& name, double t_final,
   SinkFanout both({&all, &acc});
   const RunStatus st = run_simulation(s, both);
   const RunMetrics m = acc.result(st);
-  const json mj = metrics_json(m, st, s);
+  const json mj = metrics_json(m, st, s.metrics.settling_band, s.metrics.velocity_band);
   EXPECT_FALSE(st.diverged) << st.diverged_reason;
   EXPECT_FALSE(mj["diverged"].get<bool>());
   EXPECT_TRUE(mj["diverged_time"].is_null());
