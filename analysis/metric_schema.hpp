@@ -1,5 +1,6 @@
 // The one definition of every per-run metric (docs/mathematics.md section 9):
-// its name, unit, direction and meaning. metrics.json, runs.csv, the
+// its name, unit, direction and meaning. Every metric accumulates at the
+// accepted integration steps (analysis/metrics.cpp), not at output samples. metrics.json, runs.csv, the
 // reproduction and Monte Carlo summaries, the claims, the reports and the
 // tuning objective all take names, units and directions from this table; no
 // metric name is spelled anywhere else in the C++ code.
@@ -58,7 +59,7 @@ enum class Missing { censored, absent };
   X(dist_rms_u, "N", none, absent, false, true, "RMS of the lumped surge disturbance (scale of the error)")         \
   X(dist_rms_v, "N", none, absent, false, true, "RMS of the lumped sway disturbance")                               \
   X(dist_rms_r, "N m", none, absent, false, true, "RMS of the lumped yaw disturbance")                              \
-  X(b_guarded_steps, "1", none, absent, false, true, "accepted steps whose control hit the |b| >= b_min guard")     \
+  X(b_guarded_steps, "1", none, absent, false, true, "accepted steps whose control evaluation at the step's start hit the |b| >= b_min guard")     \
   X(steps, "1", none, absent, false, true, "accepted integration steps (control samples in sampled-data mode)")     \
   X(rejected_steps, "1", none, absent, false, true, "rejected dp5 steps")                                           \
   X(wall_seconds, "s", none, absent, false, false, "wall time of the simulation alone (no file writing)")

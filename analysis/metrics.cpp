@@ -8,42 +8,52 @@ namespace {
 double sq(double v) { return v * v; }
 }  // namespace
 
+// The integrands at one node, in the order of MetricsAccumulator::Integral.
+void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
+  g[kIae] = s.ep;
+  g[kIse] = s.ep * s.ep;
+  g[kItae] = s.t * s.ep;
+  g[kIaeUe] = std::fabs(s.ue);
+  g[kIaeVe] = std::fabs(s.ve);
+  g[kEffortU] = sq(s.tau[0]);
+  g[kEffortR] = sq(s.tau[2]);
+  g[kSaturated] = s.saturated ? 1.0 : 0.0;
+  for (int i = 0; i < 3; ++i) {
+    g[kDistErr + i] = sq(s.tau_d_hat[i] - s.tau_d_lumped[i]);
+    g[kDistErrExt + i] = sq(s.tau_d_hat[i] - s.tau_d[i]);
+    g[kDistSq + i] = sq(s.tau_d_lumped[i]);
+  }
+}
+
 void MetricsAccumulator::on_step(const StepInfo& s) {
   const double ep = s.ep;
+  Integrands g;
+  integrands(s, g);
   if (!have_prev_) {
     t0_ = s.t;
     have_prev_ = true;
-    peak_tau_ = s.tau.cwiseAbs();
+    peak_tau_u_ = std::fabs(s.tau[0]);
+    peak_tau_r_ = std::fabs(s.tau[2]);
   } else {
-    const StepInfo& a = prev_;
-    const double h = s.t - a.t;
-    iae_ += 0.5 * h * (a.ep + ep);
-    ise_ += 0.5 * h * (sq(a.ep) + sq(ep));
-    itae_ += 0.5 * h * (a.t * a.ep + s.t * ep);
-    iae_ue_ += 0.5 * h * (std::fabs(a.ue) + std::fabs(s.ue));
-    iae_ve_ += 0.5 * h * (std::fabs(a.ve) + std::fabs(s.ve));
-    for (int i = 0; i < 3; ++i) {
-      effort_[i] += 0.5 * h * (sq(a.tau[i]) + sq(s.tau[i]));
-      chattering_[i] += std::fabs(s.tau[i] - a.tau[i]);
-      dist_se_[i] += 0.5 * h * (sq(a.tau_d_hat[i] - a.tau_d_lumped[i]) + sq(s.tau_d_hat[i] - s.tau_d_lumped[i]));
-      dist_se_ext_[i] += 0.5 * h * (sq(a.tau_d_hat[i] - a.tau_d[i]) + sq(s.tau_d_hat[i] - s.tau_d[i]));
-      dist_sq_[i] += 0.5 * h * (sq(a.tau_d_lumped[i]) + sq(s.tau_d_lumped[i]));
-    }
+    const double h = s.t - t_prev_, hh = 0.5 * h;
+    for (int k = 0; k < kIntegrals; ++k) integral_[k] += hh * (g_prev_[k] + g[k]);
+    chattering_u_ += std::fabs(s.tau[0] - tau_prev_u_);
+    chattering_r_ += std::fabs(s.tau[2] - tau_prev_r_);
     // The steady window [steady_start, end]: an interval straddling its start
     // contributes the part after it, with e_p^2 interpolated linearly there.
     if (s.t > steady_start_) {
-      double ta = a.t, e2a = sq(a.ep);
+      double ta = t_prev_, e2a = g_prev_[kIse];
       if (ta < steady_start_) {
-        e2a += (sq(ep) - e2a) * (steady_start_ - ta) / h;
+        e2a += (g[kIse] - e2a) * (steady_start_ - ta) / h;
         ta = steady_start_;
       }
-      ise_steady_ += 0.5 * (s.t - ta) * (e2a + sq(ep));
+      ise_steady_ += 0.5 * (s.t - ta) * (e2a + g[kIse]);
       steady_duration_ += s.t - ta;
     }
-    sat_time_ += 0.5 * h * (double(a.saturated) + double(s.saturated));
     duration_ = s.t - t0_;
   }
-  peak_tau_ = peak_tau_.cwiseMax(s.tau.cwiseAbs());
+  peak_tau_u_ = std::max(peak_tau_u_, std::fabs(s.tau[0]));
+  peak_tau_r_ = std::max(peak_tau_r_, std::fabs(s.tau[2]));
   // Settling: the latest node outside the band resets the candidate.
   if (ep >= band_) {
     settled_candidate_valid_ = false;
@@ -54,15 +64,17 @@ void MetricsAccumulator::on_step(const StepInfo& s) {
   } else {
     peak_since_ = std::max(peak_since_, ep);
   }
-  const double ev = std::hypot(s.ue, s.ve);
-  if (ev >= vband_) {
+  if (s.ue * s.ue + s.ve * s.ve >= vband_ * vband_) {
     vel_settled_ = false;
   } else if (!vel_settled_) {
     vel_settled_ = true;
     vel_settle_time_ = s.t;
   }
   final_ep_ = ep;
-  prev_ = s;
+  t_prev_ = s.t;
+  tau_prev_u_ = s.tau[0];
+  tau_prev_r_ = s.tau[2];
+  g_prev_ = g;
 }
 
 RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
@@ -72,28 +84,29 @@ RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
   r.diverged = st.diverged;
   r.diverged_time = st.diverged ? st.diverged_time : std::nan("");
   r[M::t_end] = st.t_end;
-  r[M::iae] = iae_;
-  r[M::ise] = ise_;
-  r[M::itae] = itae_;
-  r[M::iae_ue] = iae_ue_;
-  r[M::iae_ve] = iae_ve_;
+  const auto& I = integral_;
+  r[M::iae] = I[kIae];
+  r[M::ise] = I[kIse];
+  r[M::itae] = I[kItae];
+  r[M::iae_ue] = I[kIaeUe];
+  r[M::iae_ve] = I[kIaeVe];
   r[M::final_ep] = final_ep_;
-  r[M::effort_tau_u] = effort_[0];
-  r[M::effort_tau_r] = effort_[2];
-  r[M::peak_tau_u] = peak_tau_[0];
-  r[M::peak_tau_r] = peak_tau_[2];
+  r[M::effort_tau_u] = I[kEffortU];
+  r[M::effort_tau_r] = I[kEffortR];
+  r[M::peak_tau_u] = peak_tau_u_;
+  r[M::peak_tau_r] = peak_tau_r_;
   if (T > 0) {
-    r[M::rms_ep] = std::sqrt(ise_ / T);
-    r[M::chattering_tau_u] = chattering_[0] / T;
-    r[M::chattering_tau_r] = chattering_[2] / T;
-    r[M::saturated_fraction] = sat_time_ / T;
+    r[M::rms_ep] = std::sqrt(I[kIse] / T);
+    r[M::chattering_tau_u] = chattering_u_ / T;
+    r[M::chattering_tau_r] = chattering_r_ / T;
+    r[M::saturated_fraction] = I[kSaturated] / T;
     const M err[3] = {M::dist_rms_error_u, M::dist_rms_error_v, M::dist_rms_error_r};
     const M ext[3] = {M::dist_rms_error_ext_u, M::dist_rms_error_ext_v, M::dist_rms_error_ext_r};
     const M rms[3] = {M::dist_rms_u, M::dist_rms_v, M::dist_rms_r};
     for (int i = 0; i < 3; ++i) {
-      r[err[i]] = std::sqrt(dist_se_[i] / T);
-      r[ext[i]] = std::sqrt(dist_se_ext_[i] / T);
-      r[rms[i]] = std::sqrt(dist_sq_[i] / T);
+      r[err[i]] = std::sqrt(I[kDistErr + i] / T);
+      r[ext[i]] = std::sqrt(I[kDistErrExt + i] / T);
+      r[rms[i]] = std::sqrt(I[kDistSq + i] / T);
     }
   }
   // Null when the run ended (diverged) before the steady window began.

@@ -5,6 +5,8 @@
 // simulation.output_interval. Integrals use the trapezoidal rule over the nodes.
 #pragma once
 
+#include <array>
+
 #include "analysis/metric_schema.hpp"
 #include "core/params.hpp"
 #include "core/sample.hpp"
@@ -21,15 +23,25 @@ class MetricsAccumulator final : public SampleSink {
   RunMetrics result(const RunStatus& st) const;
 
  private:
+  // Trapezoidal integrals over the nodes: the integrand values at the previous
+  // node are kept, so each node computes its integrands once.
+  enum Integral : int {
+    kIae, kIse, kItae, kIaeUe, kIaeVe, kEffortU, kEffortR, kSaturated,
+    kDistErr,                 // 3: (tau_d^ - tau_d,lumped)^2 per channel
+    kDistErrExt = kDistErr + 3,  // 3: (tau_d^ - tau_d)^2
+    kDistSq = kDistErrExt + 3,   // 3: tau_d,lumped^2
+    kIntegrals = kDistSq + 3
+  };
+  using Integrands = std::array<double, kIntegrals>;
+  static void integrands(const StepInfo& s, Integrands& g);
+
   double band_, steady_start_, vband_;
   bool have_prev_ = false;
-  double t0_ = 0;
-  StepInfo prev_;
-  double iae_ = 0, ise_ = 0, itae_ = 0, iae_ue_ = 0, iae_ve_ = 0, final_ep_ = 0, duration_ = 0;
-  Vec3 effort_ = Vec3::Zero(), peak_tau_ = Vec3::Zero(), chattering_ = Vec3::Zero();
+  double t0_ = 0, t_prev_ = 0, duration_ = 0, final_ep_ = 0;
+  Integrands integral_{}, g_prev_{};
+  double tau_prev_u_ = 0, tau_prev_r_ = 0;
+  double peak_tau_u_ = 0, peak_tau_r_ = 0, chattering_u_ = 0, chattering_r_ = 0;
   double ise_steady_ = 0, steady_duration_ = 0;
-  double sat_time_ = 0;
-  Vec3 dist_se_ = Vec3::Zero(), dist_se_ext_ = Vec3::Zero(), dist_sq_ = Vec3::Zero();
   bool vel_settled_ = false;
   double vel_settle_time_ = 0;
   bool settled_candidate_valid_ = false;

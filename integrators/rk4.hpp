@@ -23,8 +23,9 @@ struct Rk4Workspace {
 
 // Advances x from t to t + h given k1 = f(t, x) (the caller evaluates the first
 // stage itself, so that it can record outputs from it).
+// The same step written into `out` (which may be x itself).
 template <class F, class Vec>
-void rk4_step(F&& f, double t, double h, Vec& x, const Vec& k1, Rk4Workspace<Vec>& w) {
+void rk4_step_to(F&& f, double t, double h, const Vec& x, const Vec& k1, Rk4Workspace<Vec>& w, Vec& out) {
   const double h2 = 0.5 * h;
   w.tmp = x + h2 * k1;
   f(t + h2, w.tmp, w.k2);
@@ -32,7 +33,12 @@ void rk4_step(F&& f, double t, double h, Vec& x, const Vec& k1, Rk4Workspace<Vec
   f(t + h2, w.tmp, w.k3);
   w.tmp = x + h * w.k3;
   f(t + h, w.tmp, w.k4);
-  x += (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
+  out = x + (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
+}
+
+template <class F, class Vec>
+void rk4_step(F&& f, double t, double h, Vec& x, const Vec& k1, Rk4Workspace<Vec>& w) {
+  rk4_step_to(f, t, h, x, k1, w, x);
 }
 
 // simulation.integrator = "rk4": fixed steps dt on the grid t_n = t0 + n dt up to
@@ -45,25 +51,28 @@ class Rk4Stepper final : public Stepper {
     f_ = &f;
     t0_ = t0;
     n_ = 0;
-    x_ = x0;
-    x_prev_ = x0;
+    cur_ = 0;
+    x_[0] = x0;
+    x_[1] = x0;
     ws_.resize(static_cast<int>(x0.size()));
   }
   StepResult step(const StateVec& f0) override {
     const double t = time(n_);
-    x_prev_ = x_;
     const OdeSystem& f = *f_;
-    rk4_step([&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); }, t, dt_, x_, f0, ws_);
+    // Into the other buffer: the step's start stays available without a copy.
+    rk4_step_to([&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); }, t, dt_, x_[cur_], f0,
+                ws_, x_[1 - cur_]);
+    cur_ = 1 - cur_;
     ++n_;
     return StepResult{true, t, time(n_), {}};
   }
   double t() const override { return time(n_); }
-  const StateVec& x() const override { return x_; }
+  const StateVec& x() const override { return x_[cur_]; }
   bool finished() const override { return n_ >= n_end_; }
   double grid() const override { return dt_; }
   double dense_output(double t, StateVec& x) const override {
     const bool at_start = n_ > 0 && std::fabs(t - time(n_ - 1)) < std::fabs(t - time(n_));
-    x = at_start ? x_prev_ : x_;
+    x = x_[at_start ? 1 - cur_ : cur_];
     return at_start ? time(n_ - 1) : time(n_);
   }
 
@@ -74,7 +83,8 @@ class Rk4Stepper final : public Stepper {
   const OdeSystem* f_ = nullptr;
   double t0_ = 0;
   long n_ = 0;
-  StateVec x_, x_prev_;
+  int cur_ = 0;
+  StateVec x_[2];  // the current node and the previous one
   Rk4Workspace<StateVec> ws_;
 };
 

@@ -410,7 +410,9 @@ TEST(SimulatorDp5, StepCountDoesNotDependOnOutputInterval) {
                 a.rejected_steps);
     // At 1e-4 the tolerance allows steps near max_step = 0.1 s: landing on
     // every 0.01 s output took 2002 steps (measured before dense output).
-    if (std::string(tol) == "1e-4") EXPECT_LT(a.steps, 400);
+    if (std::string(tol) == "1e-4") {
+      EXPECT_LT(a.steps, 400);
+    }
   }
 }
 

@@ -255,7 +255,9 @@ TEST(MetricsAtStepRate, ChatteringCountsEveryStepNotEveryOutputSample) {
     for (std::size_t i = 1; i < cap.steps.size(); ++i) tv_steps += std::fabs(cap.steps[i].tau[2] - cap.steps[i - 1].tau[2]);
     EXPECT_LT(rel(m[Metric::chattering_tau_r] * 10.0, tv_steps), 1e-12) << type;
     EXPECT_GE(tv_steps, tv * (1 - 1e-12)) << type;
-    if (std::string(type) == "binn_ntsm") EXPECT_GT(tv_steps, 1.5 * tv) << type;
+    if (std::string(type) == "binn_ntsm") {
+      EXPECT_GT(tv_steps, 1.5 * tv) << type;
+    }
   }
 }
 
