@@ -5,43 +5,56 @@
 namespace usv {
 
 namespace {
-double position_error(const Sample& s) {
-  const double xe = s.x.eta[0] - s.ref.xd, ye = s.x.eta[1] - s.ref.yd;
-  return std::sqrt(xe * xe + ye * ye);
-}
+double sq(double v) { return v * v; }
 }  // namespace
 
-void MetricsAccumulator::on_sample(const Sample& s) {
-  const double ep = position_error(s);
-  ++samples_;
+// The integrands at one node, in the order of MetricsAccumulator::Integral.
+void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
+  g[kIae] = s.ep;
+  g[kIse] = s.ep * s.ep;
+  g[kItae] = s.t * s.ep;
+  g[kIaeUe] = std::fabs(s.ue);
+  g[kIaeVe] = std::fabs(s.ve);
+  g[kEffortU] = sq(s.tau[0]);
+  g[kEffortR] = sq(s.tau[2]);
+  g[kSaturated] = s.saturated ? 1.0 : 0.0;
+  for (int i = 0; i < 3; ++i) {
+    g[kDistErr + i] = sq(s.tau_d_hat[i] - s.tau_d_lumped[i]);
+    g[kDistErrExt + i] = sq(s.tau_d_hat[i] - s.tau_d[i]);
+    g[kDistSq + i] = sq(s.tau_d_lumped[i]);
+  }
+}
+
+void MetricsAccumulator::on_step(const StepInfo& s) {
+  const double ep = s.ep;
+  Integrands g;
+  integrands(s, g);
   if (!have_prev_) {
     t0_ = s.t;
     have_prev_ = true;
-    peak_tau_ = s.tau.cwiseAbs();
+    peak_tau_u_ = std::fabs(s.tau[0]);
+    peak_tau_r_ = std::fabs(s.tau[2]);
   } else {
-    const double h = s.t - prev_.t;
-    const double t_a = prev_.t, t_b = s.t;
-    iae_ += 0.5 * h * (prev_ep_ + ep);
-    ise_ += 0.5 * h * (prev_ep_ * prev_ep_ + ep * ep);
-    itae_ += 0.5 * h * (t_a * prev_ep_ + t_b * ep);
-    iae_ue_ += 0.5 * h * (std::fabs(prev_.diag.ue) + std::fabs(s.diag.ue));
-    iae_ve_ += 0.5 * h * (std::fabs(prev_.diag.ve) + std::fabs(s.diag.ve));
-    for (int i = 0; i < 3; ++i) {
-      effort_[i] += 0.5 * h * (prev_.tau[i] * prev_.tau[i] + s.tau[i] * s.tau[i]);
-      chattering_[i] += std::fabs(s.tau[i] - prev_.tau[i]);
-      const double ea = prev_.tau_d_hat[i] - prev_.tau_d[i], eb = s.tau_d_hat[i] - s.tau_d[i];
-      dist_se_[i] += 0.5 * h * (ea * ea + eb * eb);
-      dist_sq_[i] += 0.5 * h * (prev_.tau_d[i] * prev_.tau_d[i] + s.tau_d[i] * s.tau_d[i]);
+    const double h = s.t - t_prev_, hh = 0.5 * h;
+    for (int k = 0; k < kIntegrals; ++k) integral_[k] += hh * (g_prev_[k] + g[k]);
+    chattering_u_ += std::fabs(s.tau[0] - tau_prev_u_);
+    chattering_r_ += std::fabs(s.tau[2] - tau_prev_r_);
+    // The steady window [steady_start, end]: an interval straddling its start
+    // contributes the part after it, with e_p^2 interpolated linearly there.
+    if (s.t > steady_start_) {
+      double ta = t_prev_, e2a = g_prev_[kIse];
+      if (ta < steady_start_) {
+        e2a += (g[kIse] - e2a) * (steady_start_ - ta) / h;
+        ta = steady_start_;
+      }
+      ise_steady_ += 0.5 * (s.t - ta) * (e2a + g[kIse]);
+      steady_duration_ += s.t - ta;
     }
-    if (t_a >= steady_start_ - 1e-12) {
-      ise_steady_ += 0.5 * h * (prev_ep_ * prev_ep_ + ep * ep);
-      steady_duration_ += h;
-    }
-    sat_time_ += 0.5 * h * (double(prev_.saturated) + double(s.saturated));
     duration_ = s.t - t0_;
   }
-  peak_tau_ = peak_tau_.cwiseMax(s.tau.cwiseAbs());
-  // Settling: the latest sample outside the band resets the candidate.
+  peak_tau_u_ = std::max(peak_tau_u_, std::fabs(s.tau[0]));
+  peak_tau_r_ = std::max(peak_tau_r_, std::fabs(s.tau[2]));
+  // Settling: the latest node outside the band resets the candidate.
   if (ep >= band_) {
     settled_candidate_valid_ = false;
   } else if (!settled_candidate_valid_) {
@@ -51,16 +64,17 @@ void MetricsAccumulator::on_sample(const Sample& s) {
   } else {
     peak_since_ = std::max(peak_since_, ep);
   }
-  const double ev = std::hypot(s.diag.ue, s.diag.ve);
-  if (ev >= vband_) {
+  if (s.ue * s.ue + s.ve * s.ve >= vband_ * vband_) {
     vel_settled_ = false;
   } else if (!vel_settled_) {
     vel_settled_ = true;
     vel_settle_time_ = s.t;
   }
   final_ep_ = ep;
-  prev_ = s;
-  prev_ep_ = ep;
+  t_prev_ = s.t;
+  tau_prev_u_ = s.tau[0];
+  tau_prev_r_ = s.tau[2];
+  g_prev_ = g;
 }
 
 RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
@@ -70,31 +84,33 @@ RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
   r.diverged = st.diverged;
   r.diverged_time = st.diverged ? st.diverged_time : std::nan("");
   r[M::t_end] = st.t_end;
-  r[M::iae] = iae_;
-  r[M::ise] = ise_;
-  r[M::itae] = itae_;
-  r[M::iae_ue] = iae_ue_;
-  r[M::iae_ve] = iae_ve_;
+  const auto& I = integral_;
+  r[M::iae] = I[kIae];
+  r[M::ise] = I[kIse];
+  r[M::itae] = I[kItae];
+  r[M::iae_ue] = I[kIaeUe];
+  r[M::iae_ve] = I[kIaeVe];
   r[M::final_ep] = final_ep_;
-  r[M::effort_tau_u] = effort_[0];
-  r[M::effort_tau_r] = effort_[2];
-  r[M::peak_tau_u] = peak_tau_[0];
-  r[M::peak_tau_r] = peak_tau_[2];
+  r[M::effort_tau_u] = I[kEffortU];
+  r[M::effort_tau_r] = I[kEffortR];
+  r[M::peak_tau_u] = peak_tau_u_;
+  r[M::peak_tau_r] = peak_tau_r_;
   if (T > 0) {
-    r[M::rms_ep] = std::sqrt(ise_ / T);
-    r[M::chattering_tau_u] = chattering_[0] / T;
-    r[M::chattering_tau_r] = chattering_[2] / T;
-    r[M::saturated_fraction] = sat_time_ / T;
+    r[M::rms_ep] = std::sqrt(I[kIse] / T);
+    r[M::chattering_tau_u] = chattering_u_ / T;
+    r[M::chattering_tau_r] = chattering_r_ / T;
+    r[M::saturated_fraction] = I[kSaturated] / T;
     const M err[3] = {M::dist_rms_error_u, M::dist_rms_error_v, M::dist_rms_error_r};
     const M ext[3] = {M::dist_rms_error_ext_u, M::dist_rms_error_ext_v, M::dist_rms_error_ext_r};
     const M rms[3] = {M::dist_rms_u, M::dist_rms_v, M::dist_rms_r};
     for (int i = 0; i < 3; ++i) {
-      r[err[i]] = std::sqrt(dist_se_[i] / T);
-      r[ext[i]] = std::sqrt(dist_se_[i] / T);
-      r[rms[i]] = std::sqrt(dist_sq_[i] / T);
+      r[err[i]] = std::sqrt(I[kDistErr + i] / T);
+      r[ext[i]] = std::sqrt(I[kDistErrExt + i] / T);
+      r[rms[i]] = std::sqrt(I[kDistSq + i] / T);
     }
   }
-  r[M::rms_ep_steady] = steady_duration_ > 0 ? std::sqrt(ise_steady_ / steady_duration_) : r[M::rms_ep];
+  // Null when the run ended (diverged) before the steady window began.
+  if (steady_duration_ > 0) r[M::rms_ep_steady] = std::sqrt(ise_steady_ / steady_duration_);
   if (vel_settled_) r[M::settling_time_velocity] = vel_settle_time_;
   if (settled_candidate_valid_) {
     r[M::settling_time] = settle_time_;
@@ -111,13 +127,13 @@ namespace {
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 }  // namespace
 
-json metrics_json(const RunMetrics& m, const RunStatus& st, const Scenario& s) {
+json metrics_json(const RunMetrics& m, const RunStatus& st, double settling_band, double velocity_band) {
   json j;
   j["diverged"] = st.diverged;
   j["diverged_time"] = st.diverged ? json(st.diverged_time) : json(nullptr);
   if (st.diverged) j["diverged_reason"] = st.diverged_reason;
-  j["settling_band"] = s.metrics.settling_band;
-  j["velocity_band"] = s.metrics.velocity_band;
+  j["settling_band"] = settling_band;
+  j["velocity_band"] = velocity_band;
   for (const auto& d : metric_schema()) {
     const double v = m[d.id];
     // Counts stay integers in the JSON.

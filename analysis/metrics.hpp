@@ -1,37 +1,47 @@
-// Per-run metrics of SPEC section 9, accumulated while the run streams (O(1)
-// memory in the run length). Integrals use the trapezoidal rule over the
-// output samples, so every number can be recomputed from trajectory.csv.
+// Per-run metrics of docs/mathematics.md section 9, accumulated while the run
+// streams (O(1) memory in the run length) at every accepted integration node
+// (SampleSink::on_step: RK4 steps, accepted DP5 steps, control samples in
+// sampled-data mode), never at the output samples: no metric depends on
+// simulation.output_interval. Integrals use the trapezoidal rule over the nodes.
 #pragma once
 
-#include <limits>
-#include <optional>
+#include <array>
 
 #include "analysis/metric_schema.hpp"
 #include "core/params.hpp"
-#include "experiments/simulation.hpp"
+#include "core/sample.hpp"
 
 namespace usv {
 
 class MetricsAccumulator final : public SampleSink {
  public:
+  // steady_start: where the window of rms_ep_steady begins ((1 - steady_fraction) t_final).
   MetricsAccumulator(double settling_band, double steady_start, double velocity_band = 0.1)
       : band_(settling_band), steady_start_(steady_start), vband_(velocity_band) {}
-  void on_sample(const Sample& s) override;
+  void on_step(const StepInfo& s) override;
   // The metrics so far; the step counts, divergence and wall time come from `st`.
   RunMetrics result(const RunStatus& st) const;
 
  private:
+  // Trapezoidal integrals over the nodes: the integrand values at the previous
+  // node are kept, so each node computes its integrands once.
+  enum Integral : int {
+    kIae, kIse, kItae, kIaeUe, kIaeVe, kEffortU, kEffortR, kSaturated,
+    kDistErr,                 // 3: (tau_d^ - tau_d,lumped)^2 per channel
+    kDistErrExt = kDistErr + 3,  // 3: (tau_d^ - tau_d)^2
+    kDistSq = kDistErrExt + 3,   // 3: tau_d,lumped^2
+    kIntegrals = kDistSq + 3
+  };
+  using Integrands = std::array<double, kIntegrals>;
+  static void integrands(const StepInfo& s, Integrands& g);
+
   double band_, steady_start_, vband_;
   bool have_prev_ = false;
-  double t0_ = 0;
-  Sample prev_;
-  double prev_ep_ = 0;
-  double iae_ = 0, ise_ = 0, itae_ = 0, iae_ue_ = 0, iae_ve_ = 0, final_ep_ = 0, duration_ = 0;
-  Vec3 effort_ = Vec3::Zero(), peak_tau_ = Vec3::Zero(), chattering_ = Vec3::Zero();
-  long samples_ = 0;
+  double t0_ = 0, t_prev_ = 0, duration_ = 0, final_ep_ = 0;
+  Integrands integral_{}, g_prev_{};
+  double tau_prev_u_ = 0, tau_prev_r_ = 0;
+  double peak_tau_u_ = 0, peak_tau_r_ = 0, chattering_u_ = 0, chattering_r_ = 0;
   double ise_steady_ = 0, steady_duration_ = 0;
-  double sat_time_ = 0;
-  Vec3 dist_se_ = Vec3::Zero(), dist_sq_ = Vec3::Zero();
   bool vel_settled_ = false;
   double vel_settle_time_ = 0;
   bool settled_candidate_valid_ = false;
@@ -40,7 +50,7 @@ class MetricsAccumulator final : public SampleSink {
 
 // metrics.json: divergence, the bands, then every metric of the schema by name
 // (null where NaN); and back.
-json metrics_json(const RunMetrics& m, const RunStatus& st, const Scenario& s);
+json metrics_json(const RunMetrics& m, const RunStatus& st, double settling_band, double velocity_band);
 RunMetrics metrics_from_json(const json& j);
 
 }  // namespace usv

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/simulation.hpp"
+#include "core/sample.hpp"
 
 namespace usv {
 

@@ -3,20 +3,29 @@
 // step allocates nothing.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/types.hpp"
+#include "integrators/integrator.hpp"
 
 namespace usv {
 
 template <class Vec = StateVec>
 struct Rk4Workspace {
   Vec k2, k3, k4, tmp;
-  explicit Rk4Workspace(int n) : k2(n), k3(n), k4(n), tmp(n) {}
+  Rk4Workspace() = default;
+  explicit Rk4Workspace(int n) { resize(n); }
+  void resize(int n) {
+    for (Vec* v : {&k2, &k3, &k4, &tmp}) v->setZero(n);
+  }
 };
 
 // Advances x from t to t + h given k1 = f(t, x) (the caller evaluates the first
 // stage itself, so that it can record outputs from it).
+// The same step written into `out` (which may be x itself).
 template <class F, class Vec>
-void rk4_step(F&& f, double t, double h, Vec& x, const Vec& k1, Rk4Workspace<Vec>& w) {
+void rk4_step_to(F&& f, double t, double h, const Vec& x, const Vec& k1, Rk4Workspace<Vec>& w, Vec& out) {
   const double h2 = 0.5 * h;
   w.tmp = x + h2 * k1;
   f(t + h2, w.tmp, w.k2);
@@ -24,7 +33,59 @@ void rk4_step(F&& f, double t, double h, Vec& x, const Vec& k1, Rk4Workspace<Vec
   f(t + h2, w.tmp, w.k3);
   w.tmp = x + h * w.k3;
   f(t + h, w.tmp, w.k4);
-  x += (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
+  out = x + (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
 }
+
+template <class F, class Vec>
+void rk4_step(F&& f, double t, double h, Vec& x, const Vec& k1, Rk4Workspace<Vec>& w) {
+  rk4_step_to(f, t, h, x, k1, w, x);
+}
+
+// simulation.integrator = "rk4": fixed steps dt on the grid t_n = t0 + n dt up to
+// t_N, N = round(t_final / dt) (validated to be a whole multiple). Dense output
+// gives the grid node nearest the requested instant (outputs lie on the grid).
+class Rk4Stepper final : public Stepper {
+ public:
+  explicit Rk4Stepper(const IntegratorSettings& s) : dt_(s.dt), n_end_(std::lround(s.t_final / s.dt)) {}
+  void initialise(const OdeSystem& f, double t0, const StateVec& x0) override {
+    f_ = &f;
+    t0_ = t0;
+    n_ = 0;
+    cur_ = 0;
+    x_[0] = x0;
+    x_[1] = x0;
+    ws_.resize(static_cast<int>(x0.size()));
+  }
+  StepResult step(const StateVec& f0) override {
+    const double t = time(n_);
+    const OdeSystem& f = *f_;
+    // Into the other buffer: the step's start stays available without a copy.
+    rk4_step_to([&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); }, t, dt_, x_[cur_], f0,
+                ws_, x_[1 - cur_]);
+    cur_ = 1 - cur_;
+    ++n_;
+    return StepResult{true, t, time(n_), {}};
+  }
+  double t() const override { return time(n_); }
+  const StateVec& x() const override { return x_[cur_]; }
+  bool finished() const override { return n_ >= n_end_; }
+  double grid() const override { return dt_; }
+  double dense_output(double t, StateVec& x) const override {
+    const bool at_start = n_ > 0 && std::fabs(t - time(n_ - 1)) < std::fabs(t - time(n_));
+    x = x_[at_start ? 1 - cur_ : cur_];
+    return at_start ? time(n_ - 1) : time(n_);
+  }
+
+ private:
+  double time(long n) const { return t0_ + n * dt_; }
+  double dt_;
+  long n_end_;
+  const OdeSystem* f_ = nullptr;
+  double t0_ = 0;
+  long n_ = 0;
+  int cur_ = 0;
+  StateVec x_[2];  // the current node and the previous one
+  Rk4Workspace<StateVec> ws_;
+};
 
 }  // namespace usv
