@@ -4,6 +4,7 @@
 // fully resolved object back.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -18,13 +19,22 @@ namespace usv {
 
 using json = nlohmann::json;
 
-// Bad user input: the message names the offending key.
+// `s` with control characters, DEL and bytes that are not valid UTF-8 written
+// as \xNN, so that a NUL or an escape sequence in a key cannot cut or garble a message.
+std::string printable(const std::string& s);
+
+// Bad user input: the message names the offending key (non-printable bytes escaped).
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(printable(what)) {}
+  explicit InputError(const char* what) : InputError(std::string(what)) {}
 };
 
 std::string join_path(const std::string& path, const std::string& key);
+
+// Parses a whole string as a decimal array index (no sign, no spaces); false if it
+// is not one or does not fit in std::size_t.
+bool parse_index(const std::string& s, std::size_t& out);
 
 // Dotted paths into a JSON tree ("controller.lambda2", "initial.eta.0"; array indices allowed).
 std::vector<std::string> split_dotted(const std::string& dotted);
@@ -105,6 +115,15 @@ void require_one_of(const std::string& path, const char* key, const std::string&
                     std::initializer_list<const char*> allowed);
 // p, q odd positive integers with p > q (NTSM surfaces, eq. 27, 36).
 void require_odd_ratio(const std::string& path, const char* pkey, int p, const char* qkey, int q);
+
+// Checked parsing of user text (CLI options, --set indices, seeds): the whole
+// string must be a decimal integer in range; otherwise InputError "<what>: ...".
+// Seeds take the full unsigned 64-bit range [0, 18446744073709551615].
+std::uint64_t parse_seed(const std::string& text, const std::string& what);
+long parse_long(const std::string& text, long lo, long hi, const std::string& what);
+// A seed in a JSON file: a non-negative integer or a string of decimal digits
+// (for values beyond 2^53 that other tools would round), same range as parse_seed.
+std::uint64_t seed_from_json(const json& j, const std::string& what);
 
 // Shortest representation that reads back to the same double.
 std::string format_number(double v);

@@ -1,8 +1,8 @@
 #include "experiments/scenario.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+
+#include "core/json_file.hpp"
 
 namespace usv {
 
@@ -12,11 +12,7 @@ void SimulationParams::seed_visit<ParamWriter>(ParamWriter& v) {
 }
 template <>
 void SimulationParams::seed_visit<ParamReader>(ParamReader& v) {
-  if (const json* j = v.find("seed")) {
-    if (!j->is_number_unsigned() && !(j->is_number_integer() && j->get<long long>() >= 0))
-      fail_key(v.path(), "seed", "must be a non-negative integer");
-    seed = j->get<std::uint64_t>();
-  }
+  if (const json* j = v.find("seed")) seed = seed_from_json(*j, v.key_path("seed"));
 }
 
 namespace {
@@ -37,6 +33,12 @@ void SimulationParams::validate(const std::string& path) const {
   require_nonnegative(path, "control_period", control_period);
   require_positive(path, "divergence_bound", divergence_bound);
   if (dt > t_final) fail_key(path, "dt", "must not exceed t_final");
+  if (output_interval > t_final)
+    fail_key(path, "output_interval", "must not exceed t_final (got " + format_number(output_interval) +
+                                          ", t_final " + format_number(t_final) + ")");
+  if (t_final / dt > 1e9)
+    fail_key(path, "t_final", "gives more than 1e9 steps of dt (t_final " + format_number(t_final) + ", dt " +
+                                  format_number(dt) + "): shorten t_final or raise dt");
   if (!is_multiple(t_final, dt) && integrator == "rk4")
     fail_key(path, "t_final", "must be a whole multiple of dt for rk4 (got t_final " + format_number(t_final) +
                                   ", dt " + format_number(dt) + ")");
@@ -48,7 +50,6 @@ void SimulationParams::validate(const std::string& path) const {
                                          ", dt " + format_number(dt) + ")");
   if (control_period > 0 && integrator != "rk4")
     fail_key(path, "control_period", "sampled-data control runs with integrator \"rk4\"");
-  if (t_final / dt > 1e9) fail_key(path, "dt", "gives more than 1e9 steps");
 }
 
 long SimulationParams::steps() const { return std::lround(t_final / dt); }
@@ -139,28 +140,19 @@ json Scenario::resolved() const {
   return j;
 }
 
-json load_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open scenario file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  try {
-    return json::parse(ss.str());
-  } catch (const json::parse_error& e) {
-    throw InputError(path + ": malformed JSON: " + e.what());
-  }
-}
-
 void apply_override(json& scenario, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set " + assignment + ": expected key=value (e.g. controller.lambda2=2e8)");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  if (!valid_utf8(key)) throw InputError("--set " + key + ": the key is not valid UTF-8");
+  if (!scenario.is_object()) throw InputError("--set " + key + ": the scenario must be a JSON object");
   json value;
   try {
-    value = json::parse(text);
-  } catch (const json::parse_error&) {
+    value = parse_json_strict(text, "--set " + key);  // depth, duplicate keys, 1e309: InputError
+  } catch (const JsonSyntaxError&) {
+    if (!valid_utf8(text)) throw InputError("--set " + key + ": the value is not valid UTF-8");
     value = text;  // a bare word such as ideal
   }
   const auto parts = split_dotted(key);
