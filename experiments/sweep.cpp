@@ -22,6 +22,31 @@ json load_maybe_path(const json& j, const std::string& base_dir, const std::stri
   return j;
 }
 
+bool valid_config_name(const std::string& n) {
+  if (n.empty() || n.size() > 64 || n == "." || n == "..") return false;
+  for (char c : n)
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+          c == '-'))
+      return false;
+  return true;
+}
+
+// True if dotted path `a` equals `b` or one is a prefix of the other at a dot.
+bool paths_overlap(const std::string& a, const std::string& b) {
+  const std::string& s = a.size() <= b.size() ? a : b;
+  const std::string& l = a.size() <= b.size() ? b : a;
+  return l.compare(0, s.size(), s) == 0 && (l.size() == s.size() || l[s.size()] == '.');
+}
+
+// Every dotted path a configuration sets explicitly (leaves and whole arrays).
+void explicit_paths(const json& j, const std::string& prefix, std::vector<std::string>& out) {
+  if (j.is_object() && !j.empty()) {
+    for (auto it = j.begin(); it != j.end(); ++it) explicit_paths(it.value(), join_path(prefix, it.key()), out);
+  } else if (!prefix.empty()) {
+    out.push_back(prefix);
+  }
+}
+
 RandomVariable parse_variable(const json& v, const std::string& path) {
   if (!v.is_object()) throw InputError(path + ": must be an object {key, distribution, ...}");
   RandomVariable r;
@@ -52,8 +77,13 @@ RandomVariable parse_variable(const json& v, const std::string& path) {
     rd("weights", r.weights);
     if (!r.weights.empty() && r.weights.size() != r.values.size())
       fail_key(path, "weights", "must have as many entries as values");
-    for (double w : r.weights)
-      if (!(w >= 0)) fail_key(path, "weights", "entries must be >= 0");
+    double total = 0;
+    for (double w : r.weights) {
+      if (!(w >= 0) || !std::isfinite(w)) fail_key(path, "weights", "entries must be finite and >= 0");
+      total += w;
+    }
+    if (!r.weights.empty() && !(total > 0 && std::isfinite(total)))
+      fail_key(path, "weights", "must have a positive, finite sum (all weights are 0)");
     if (r.relative) fail_key(path, "relative", "does not apply to choice");
   }
   if (const json* c = rd.find("only_if")) {
@@ -62,6 +92,74 @@ RandomVariable parse_variable(const json& v, const std::string& path) {
   }
   rd.finish();
   return r;
+}
+
+// The base with a configuration's sections: simulation and metrics merge key by
+// key, every other section is replaced.
+json with_configuration(const json& base, const json& secs) {
+  json j = base;
+  for (auto it = secs.begin(); it != secs.end(); ++it) {
+    if ((it.key() == "simulation" || it.key() == "metrics") && it->is_object()) {
+      if (!j[it.key()].is_object()) j[it.key()] = json::object();
+      for (auto kv = it->begin(); kv != it->end(); ++kv) j[it.key()][kv.key()] = kv.value();
+    } else {
+      j[it.key()] = it.value();
+    }
+  }
+  return j;
+}
+
+// Variables are applied after the configuration's sections (so a variable on
+// controller.lambda1 reaches every configuration's controller), and runs.csv
+// records one value per (run, variable) for all configurations. Everything that
+// would make a recorded value differ from the value a configuration used is
+// rejected here, naming the variable.
+void check_variables(const Sweep& s) {
+  std::vector<std::vector<std::string>> config_paths;
+  for (const auto& c : s.configs) {
+    config_paths.emplace_back();
+    explicit_paths(c.sections, "", config_paths.back());
+  }
+  for (std::size_t i = 0; i < s.variables.size(); ++i) {
+    const RandomVariable& v = s.variables[i];
+    const std::string path = "variables." + std::to_string(i);
+    for (std::size_t k = 0; k < i; ++k)
+      if (s.variables[k].key == v.key)
+        throw InputError(path + ".key: " + v.key + " is already drawn by variables." + std::to_string(k) +
+                         " (one variable per key)");
+    for (std::size_t c = 0; c < s.configs.size(); ++c)
+      for (const auto& p : config_paths[c])
+        if (paths_overlap(p, v.key))
+          throw InputError(path + ".key: " + v.key + " is also set by configuration \"" + s.configs[c].name +
+                           "\" (" + p + "); the drawn value would replace it: remove one of the two");
+    bool under_earlier = false;  // the key lies in a section an earlier variable draws
+    for (std::size_t k = 0; k < i; ++k) under_earlier = under_earlier || paths_overlap(s.variables[k].key, v.key);
+    if (v.relative && !under_earlier) {
+      const json* base = json_at(s.base, v.key);
+      for (std::size_t c = 0; c < s.configs.size(); ++c) {
+        const json cj = with_configuration(s.base, s.configs[c].sections);
+        const json* here = json_at(cj, v.key);
+        if (!base || !here || *here != *base)
+          throw InputError(path + ".key: relative draw on " + v.key + ", whose base value in configuration \"" +
+                           s.configs[c].name + "\" (" + (here ? here->dump() : std::string("absent")) +
+                           ") differs from the base scenario's (" + (base ? base->dump() : std::string("absent")) +
+                           "); runs.csv could not record one value: give the key in the base scenario, or use an "
+                           "absolute distribution");
+      }
+    }
+    for (const auto& [ck, cv] : v.only_if) {
+      bool known = json_at(s.base, ck) != nullptr;
+      for (std::size_t k = 0; k < i && !known; ++k) known = paths_overlap(s.variables[k].key, ck);
+      if (!known)
+        throw InputError(path + ".only_if: " + ck + " is neither in the base scenario nor drawn by an earlier "
+                                "variable, so the condition could never hold");
+      for (std::size_t c = 0; c < s.configs.size(); ++c)
+        for (const auto& p : config_paths[c])
+          if (paths_overlap(p, ck))
+            throw InputError(path + ".only_if: " + ck + " is set by configuration \"" + s.configs[c].name +
+                             "\"; conditions test the base scenario and earlier draws only");
+    }
+  }
 }
 
 }  // namespace
@@ -83,10 +181,7 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
   rd("runs", runs);
   if (!(runs >= 1) || std::floor(runs) != runs) fail_key("", "runs", "must be a positive integer");
   s.runs = static_cast<long>(runs);
-  if (const json* seed = rd.find("seed")) {
-    if (!seed->is_number_unsigned()) fail_key("", "seed", "must be a non-negative integer");
-    s.seed = seed->get<std::uint64_t>();
-  }
+  if (const json* seed = rd.find("seed")) s.seed = seed_from_json(*seed, "seed");
   rd("keep", s.keep);
   if (s.keep < 0) fail_key("", "keep", "must be >= 0");
   const json* configs = rd.find("configurations");
@@ -99,8 +194,10 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
     Configuration cfg;
     ParamReader cr(c, path);
     cr("name", cfg.name);
-    if (cfg.name.empty() || cfg.name.find_first_of(",\"\n/ ") != std::string::npos)
-      fail_key(path, "name", "is required: a name without commas, quotes, slashes or spaces");
+    // The name becomes a folder (trajectories/run_i/NAME, replay/run_i/NAME) and a runs.csv field.
+    if (!valid_config_name(cfg.name))
+      fail_key(path, "name", "is required: 1 to 64 characters from A-Z a-z 0-9 _ . -, not \".\" or \"..\" (got \"" +
+                                 cfg.name + "\")");
     for (const auto& other : s.configs)
       if (other.name == cfg.name) fail_key(path, "name", "duplicate configuration name \"" + cfg.name + "\"");
     cfg.sections = json::object();
@@ -116,13 +213,20 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
       s.variables.push_back(parse_variable((*vars)[i], "variables." + std::to_string(i)));
   }
   rd.finish();
+  check_variables(s);
   // Every configuration must build with run 0's draws: bad input fails before any run.
   const RunDraw d0 = draw_run(s, 0);
   for (std::size_t c = 0; c < s.configs.size(); ++c) {
     try {
       build_scenario(configured_scenario(s, d0, c));
     } catch (const InputError& e) {
-      throw InputError("configurations." + std::to_string(c) + " (" + s.configs[c].name + "): " + e.what());
+      std::string hint;
+      const std::string what = e.what();
+      for (std::size_t i = 0; i < s.variables.size(); ++i)
+        if (what.rfind(s.variables[i].key + ":", 0) == 0)
+          hint = " (drawn by variables." + std::to_string(i) +
+                 "; variables apply to every configuration, and this one has no such key)";
+      throw InputError("configurations." + std::to_string(c) + " (" + s.configs[c].name + "): " + what + hint);
     }
   }
   // The resolved sweep: base and fragments inlined, so that a run can be replayed from the output folder.
@@ -199,6 +303,7 @@ RunDraw draw_run(const Sweep& s, long run) {
       continue;
     }
     json_set(d.scenario, v.key, value, "variables." + std::to_string(i));
+    d.assignments.emplace_back(v.key, value);
     d.values.push_back(shown);
   }
   d.scenario["simulation"]["seed"] = d.seed;
@@ -206,15 +311,10 @@ RunDraw draw_run(const Sweep& s, long run) {
 }
 
 json configured_scenario(const Sweep& s, const RunDraw& d, std::size_t config) {
-  json j = d.scenario;
-  const json& secs = s.configs.at(config).sections;
-  for (auto it = secs.begin(); it != secs.end(); ++it) {
-    if (it.key() == "simulation" || it.key() == "metrics") {
-      for (auto kv = it->begin(); kv != it->end(); ++kv) j[it.key()][kv.key()] = kv.value();
-    } else {
-      j[it.key()] = it.value();
-    }
-  }
+  json j = with_configuration(s.base, s.configs.at(config).sections);
+  // The draws go on top of the configuration, so that they reach every configuration.
+  for (const auto& [key, value] : d.assignments) json_set(j, key, value, "variable " + key);
+  j["simulation"]["seed"] = d.seed;
   return j;
 }
 

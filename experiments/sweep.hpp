@@ -51,9 +51,13 @@ struct RunDraw {
   std::uint64_t seed = 0;
   std::vector<std::string> values;  // one per variable, as written to runs.csv ("" when not applied)
   json scenario;                    // base + draws, before a configuration is applied
+  std::vector<std::pair<std::string, json>> assignments;  // the applied draws (key, value), in order
 };
 
 RunDraw draw_run(const Sweep& s, long run);
+// base + the configuration's sections + the draws of run d (variables apply after
+// the configuration, so a variable on controller.lambda1 reaches every
+// configuration; sweep_from_json rejects variables a configuration also sets).
 json configured_scenario(const Sweep& s, const RunDraw& d, std::size_t config);
 
 }  // namespace usv
