@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/interrupt.hpp"
+#include "core/io.hpp"
+
 namespace usv {
 
 const char* CsvRecorder::header() {
@@ -13,24 +16,24 @@ const char* CsvRecorder::header() {
 }
 
 CsvRecorder::CsvRecorder(const std::string& path) : path_(path) {
-  f_ = std::fopen(path.c_str(), "wb");
-  if (!f_) throw std::runtime_error("cannot write " + path);
-  std::fputs(header(), f_);
-  std::fputc('\n', f_);
+  f_ = open_for_writing(path);
   line_.reserve(1024);
+  line_ = header();
+  line_ += '\n';
+  try {
+    write_all(f_, line_, path_);
+  } catch (...) {
+    std::fclose(f_);
+    f_ = nullptr;
+    throw;
+  }
 }
 
 CsvRecorder::~CsvRecorder() {
   if (f_) std::fclose(f_);
 }
 
-void CsvRecorder::close() {
-  if (f_ && std::fclose(f_) != 0) {
-    f_ = nullptr;
-    throw std::runtime_error("error writing " + path_);
-  }
-  f_ = nullptr;
-}
+void CsvRecorder::close() { close_file(f_, path_, true); }
 
 namespace {
 void put(std::string& out, double v) {
@@ -46,6 +49,8 @@ void put(std::string& out, double v) {
 }  // namespace
 
 void CsvRecorder::on_sample(const Sample& s) {
+  // The run loop calls every sink at each output sample: stop here on SIGINT/SIGTERM.
+  throw_if_interrupted();
   line_.clear();
   const double xe = s.x.eta[0] - s.ref.xd, ye = s.x.eta[1] - s.ref.yd;
   const double vals[] = {s.t, s.x.eta[0], s.x.eta[1], s.x.eta[2], s.x.nu[0], s.x.nu[1], s.x.nu[2], s.ref.xd,
@@ -58,7 +63,7 @@ void CsvRecorder::on_sample(const Sample& s) {
   for (int i = 0; i < 3; ++i) put(line_, s.has_state_estimate ? s.eta_hat[i] : nan);
   for (int i = 0; i < 3; ++i) put(line_, s.has_state_estimate ? s.nu_hat[i] : nan);
   line_ += '\n';
-  std::fwrite(line_.data(), 1, line_.size(), f_);
+  write_all(f_, line_, path_);
 }
 
 }  // namespace usv

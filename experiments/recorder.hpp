@@ -11,12 +11,14 @@ namespace usv {
 
 class CsvRecorder final : public SampleSink {
  public:
-  explicit CsvRecorder(const std::string& path);  // throws std::runtime_error
+  // Every write is checked: IoError (core/io.hpp) with the system's reason.
+  // on_sample throws Interrupted (core/interrupt.hpp) once SIGINT/SIGTERM arrived.
+  explicit CsvRecorder(const std::string& path);
   ~CsvRecorder() override;
   CsvRecorder(const CsvRecorder&) = delete;
   CsvRecorder& operator=(const CsvRecorder&) = delete;
   void on_sample(const Sample& s) override;
-  void close();
+  void close();  // flush, fsync, close: checked
   static const char* header();
 
  private:

@@ -1,0 +1,95 @@
+#include "core/interrupt.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstring>
+
+#include <signal.h>
+#include <unistd.h>
+
+namespace usv {
+
+namespace {
+
+std::atomic<int> g_signal{0};
+
+constexpr int kSlots = 128;
+constexpr std::size_t kPathMax = 4096;
+// state: 0 free, 1 being written, 2 registered.
+std::atomic<int> g_state[kSlots];
+char g_path[kSlots][kPathMax];
+
+void remove_temporaries_signal_safe() {
+  for (int i = 0; i < kSlots; ++i)
+    if (g_state[i].load(std::memory_order_acquire) == 2) ::unlink(g_path[i]);
+}
+
+extern "C" void on_alarm(int) {
+  const int sig = g_signal.load();
+  remove_temporaries_signal_safe();
+  ::_exit(128 + (sig > 0 ? sig : SIGINT));
+}
+
+extern "C" void on_signal(int sig) {
+  int expected = 0;
+  if (!g_signal.compare_exchange_strong(expected, sig)) {
+    // A second signal: stop now.
+    remove_temporaries_signal_safe();
+    ::_exit(128 + expected);
+  }
+  ::alarm(kInterruptGraceSeconds);  // and stop anyway if nobody checks the flag
+}
+
+}  // namespace
+
+Interrupted::Interrupted(int sig)
+    : std::runtime_error(std::string("interrupted by ") + (sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT"
+                                                                                                     : "a signal")),
+      sig_(sig) {}
+
+void install_interrupt_handlers() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sigemptyset(&sa.sa_mask);
+  sa.sa_handler = on_signal;
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+  struct sigaction al;
+  std::memset(&al, 0, sizeof al);
+  sigemptyset(&al.sa_mask);
+  al.sa_handler = on_alarm;
+  ::sigaction(SIGALRM, &al, nullptr);
+}
+
+bool interrupted() { return g_signal.load(std::memory_order_relaxed) != 0; }
+int interrupt_signal() { return g_signal.load(); }
+
+void throw_if_interrupted() {
+  if (const int s = g_signal.load(std::memory_order_relaxed)) throw Interrupted(s);
+}
+
+int register_temporary(const std::string& path) {
+  if (path.size() >= kPathMax) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    int expected = 0;
+    if (g_state[i].compare_exchange_strong(expected, 1)) {
+      std::memcpy(g_path[i], path.c_str(), path.size() + 1);
+      g_state[i].store(2, std::memory_order_release);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void unregister_temporary(int slot) {
+  if (slot >= 0 && slot < kSlots) g_state[slot].store(0, std::memory_order_release);
+}
+
+namespace test_hooks {
+void reset_interrupt() {
+  ::alarm(0);
+  g_signal.store(0);
+}
+}  // namespace test_hooks
+
+}  // namespace usv

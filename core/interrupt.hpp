@@ -1,0 +1,47 @@
+// SIGINT / SIGTERM: the handler only records the signal (async-signal-safe);
+// long loops call interrupted() / throw_if_interrupted() between steps and
+// unwind with Interrupted, whose destructors remove the temporaries; the CLI
+// then exits 128 + signal (130 for SIGINT, 143 for SIGTERM).
+//
+// Code that never checks the flag still stops: kInterruptGraceSeconds after the
+// first signal, or at once on a second one, the handler removes every
+// registered temporary (unlink(2) only) and calls _exit(128 + signal).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace usv {
+
+constexpr unsigned kInterruptGraceSeconds = 2;
+
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(int sig);
+  int signal_number() const { return sig_; }
+  int exit_code() const { return 128 + sig_; }
+
+ private:
+  int sig_;
+};
+
+// Installs the handlers for SIGINT and SIGTERM (idempotent).
+void install_interrupt_handlers();
+// True once SIGINT or SIGTERM arrived.
+bool interrupted();
+// The signal number, 0 if none.
+int interrupt_signal();
+// Throws Interrupted if a signal arrived.
+void throw_if_interrupted();
+
+// Files the forced exit removes. register_temporary returns a slot (or -1 when
+// the fixed table is full; the normal unwinding still removes the file).
+int register_temporary(const std::string& path);
+void unregister_temporary(int slot);
+
+namespace test_hooks {
+// Clears the flag (tests only).
+void reset_interrupt();
+}  // namespace test_hooks
+
+}  // namespace usv
