@@ -19,9 +19,20 @@ struct RunOutcome {
 
 struct RunOptions {
   bool write_trajectory = true;
+  bool force = false;  // skip the output-size checks (check_output_size)
   bool progress = false;
   std::string progress_label = "simulate";
 };
+
+// trajectory.csv size guard: about kTrajectoryBytesPerRow bytes per output row
+// (t_final / output_interval + 1 rows). Refused as bad input (naming
+// simulation.output_interval) when the estimate exceeds kMaxTrajectoryBytes
+// (2 GB) or the free space of the output folder's file system; --force lifts
+// both checks.
+constexpr double kTrajectoryBytesPerRow = 350;
+constexpr double kMaxTrajectoryBytes = 2e9;
+double estimated_trajectory_rows(const SimulationParams& sim);
+void check_output_size(const Scenario& s, const std::string& out_dir);
 
 // Builds the scenario first (bad input throws InputError before anything is
 // created), then runs it and commits all files at once.
