@@ -1,6 +1,8 @@
 // usvbench: one executable, one subcommand per capability.
-// Exit codes: 0 success, 2 bad input or usage, 3 a run diverged, 4 sweep incomplete
-// (--stop-after; finish with --resume), 1 other failure.
+// Exit codes (README.md): 0 success, 1 other failure, 2 bad input or usage, 3 a run
+// diverged, 4 sweep incomplete (--stop-after; finish with --resume), 5 output
+// folder busy (another usvbench writes there), 6 I/O error (disk full, ...),
+// 130 / 143 interrupted by SIGINT / SIGTERM (temporaries removed).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -8,8 +10,11 @@
 #include <CLI/CLI.hpp>
 
 #include "controllers/controller.hpp"
+#include "core/interrupt.hpp"
+#include "core/io.hpp"
 #include "disturbances/disturbance.hpp"
 #include "experiments/montecarlo.hpp"
+#include "experiments/output_lock.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
@@ -18,7 +23,8 @@
 
 namespace {
 
-constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitDiverged = 3, kExitIncomplete = 4;
+constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitDiverged = 3, kExitIncomplete = 4,
+              kExitBusy = 5, kExitIo = 6;
 
 template <class R>
 void print_family(const char* title, const R& reg) {
@@ -36,11 +42,15 @@ int cmd_list() {
   return kExitOk;
 }
 
-int cmd_simulate(const std::string& scenario_path, const std::string& out, const std::vector<std::string>& sets) {
+int cmd_simulate(const std::string& scenario_path, const std::string& out, const std::vector<std::string>& sets,
+                 bool force) {
   usv::json j = usv::load_json_file(scenario_path);
+  if (!j.is_object())
+    throw usv::InputError(scenario_path + ": a scenario must be a JSON object (got " + std::string(j.type_name()) + ")");
   usv::apply_overrides(j, sets);
   usv::RunOptions opt;
   opt.progress = usv::progress_wanted();
+  opt.force = force;
   const auto r = usv::run_to_dir(j, out, opt);
   if (r.status.diverged) {
     std::fprintf(stderr, "usvbench: run diverged at t = %.6g s (%s); results up to then are in %s\n",
@@ -64,6 +74,8 @@ int main(int argc, char** argv) {
   CLI::App app{"usvbench: trajectory-tracking control of underactuated surface vessels"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "usvbench 0.1.0");
+  std::string progress_opt = "auto";
+  const char* progress_help = "auto (bar on a terminal, else a status line every 30 s), always (bar) or never";
 
   auto* list = app.add_subcommand("list", "List the registered references, disturbances, controllers, observers and integrators");
 
@@ -75,6 +87,10 @@ int main(int argc, char** argv) {
   sim->add_option("--set", sets, "Override a scenario key: dotted.path=value (repeatable), "
                                  "e.g. --set controller.lambda2=2e8 --set observer.type=ideal")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  bool sim_force = false;
+  sim->add_flag("--force", sim_force, "Skip the output-size checks (trajectory.csv estimated beyond 2 GB or "
+                                      "beyond the free disk space)");
+  sim->add_option("--progress", progress_opt, progress_help);
 
   auto* defs = app.add_subcommand("defaults", "Print the fully resolved default scenario (every key with its default)");
   std::vector<std::string> def_sets;
@@ -87,32 +103,34 @@ int main(int argc, char** argv) {
   usv::ReproduceOptions ropt;
   double rep_t_final = 0;
   bool no_figures = false;
+  std::string rep_threads;
   rep->add_option("--out,-o", ropt.out, "Output folder")->capture_default_str();
   rep->add_option("--t-final", rep_t_final, "Shorten every run to this horizon in s (for quick checks)")
       ->check(CLI::PositiveNumber);
-  rep->add_option("--threads", ropt.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  rep->add_option("--threads", rep_threads, "Worker threads, 1..1024 (0 = all cores)");
   rep->add_flag("--no-figures", no_figures, "Skip the matplotlib figures");
+  rep->add_option("--progress", progress_opt, progress_help);
 
   auto* mc = app.add_subcommand("montecarlo",
                                  "Run a Monte Carlo sweep (parallel, bit-reproducible, resumable); writes runs.csv, "
                                  "summary.csv/json, paired.csv/json, figures/, report.md/html");
   usv::MonteCarloOptions mopt;
-  std::string sweep_file, shard, replay_dir, replay_config;
-  long mc_runs = 0, replay_index = -1;
-  long long mc_seed = -1;
+  std::string sweep_file, shard, replay_dir, replay_config, mc_runs, mc_threads, mc_seed;
+  long replay_index = -1;
   int mc_keep = -1;
   bool mc_no_figures = false;
   mc->add_option("sweep", sweep_file, "Sweep file (JSON)");
   mc->add_option("--out,-o", mopt.out, "Output folder (default results/<sweep name>)");
-  mc->add_option("--runs", mc_runs, "Number of runs (overrides the sweep file)")->check(CLI::PositiveNumber);
-  mc->add_option("--threads", mopt.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  mc->add_option("--seed", mc_seed, "Master seed (overrides the sweep file)")->check(CLI::NonNegativeNumber);
+  mc->add_option("--runs", mc_runs, "Number of runs, 1..1e9 (overrides the sweep file)");
+  mc->add_option("--threads", mc_threads, "Worker threads, 1..1024 (0 = all cores)");
+  mc->add_option("--seed", mc_seed, "Master seed, 0..18446744073709551615 (overrides the sweep file)");
   mc->add_option("--keep", mc_keep, "Keep full trajectories of the first K runs")->check(CLI::NonNegativeNumber);
   mc->add_flag("--resume", mopt.resume, "Continue an interrupted sweep in --out: run only what is missing");
   mc->add_option("--shard", shard, "Run only shard k of n (every n-th run), e.g. 1/2; combine with `usvbench merge`");
   mc->add_option("--stop-after", mopt.max_tasks, "Stop after this many (run, configuration) tasks (tests resume)")
       ->check(CLI::NonNegativeNumber);
   mc->add_flag("--no-figures", mc_no_figures, "Skip the matplotlib figures");
+  mc->add_option("--progress", progress_opt, progress_help);
   mc->add_option("--replay", replay_dir, "Re-run one run of the sweep stored in this folder, with full trajectories");
   mc->add_option("--run", replay_index, "With --replay: the run index")->check(CLI::NonNegativeNumber);
   mc->add_option("--config", replay_config, "With --replay: only this configuration");
@@ -132,9 +150,16 @@ int main(int argc, char** argv) {
     return rc == 0 ? kExitOk : kExitBadInput;
   }
 
+  usv::install_interrupt_handlers();
   try {
+    usv::set_progress_mode(usv::parse_progress_mode(progress_opt));
     if (list->parsed()) return cmd_list();
-    if (sim->parsed()) return cmd_simulate(scenario, out, sets);
+    if (sim->parsed()) {
+      const usv::OutputLock lock(out);
+      const int rc = cmd_simulate(scenario, out, sets, sim_force);
+      usv::throw_if_interrupted();
+      return rc;
+    }
     if (defs->parsed()) {
       usv::json j = usv::json::object();
       usv::apply_overrides(j, def_sets);
@@ -144,29 +169,35 @@ int main(int argc, char** argv) {
     if (mc->parsed()) {
       if (!replay_dir.empty()) {
         if (replay_index < 0) throw usv::InputError("--replay needs --run i");
+        const usv::OutputLock lock(replay_dir);
         usv::replay_run(replay_dir, replay_index, replay_config);
+        usv::throw_if_interrupted();
         std::printf("replayed run %ld into %s/replay/run_%ld/\n", replay_index, replay_dir.c_str(), replay_index);
         return kExitOk;
       }
       if (sweep_file.empty()) throw usv::InputError("montecarlo: give a sweep file (or --replay DIR --run i)");
       if (mopt.out.empty()) mopt.out = "results/" + std::filesystem::path(sweep_file).stem().string();
       mopt.sweep_path = sweep_file;
-      if (mc_runs > 0) mopt.runs = mc_runs;
-      if (mc_seed >= 0) mopt.seed = static_cast<std::uint64_t>(mc_seed);
+      if (!mc_runs.empty()) mopt.runs = usv::parse_long(mc_runs, 1, 1000000000L, "--runs");
+      if (!mc_seed.empty()) mopt.seed = usv::parse_seed(mc_seed, "--seed");
+      if (!mc_threads.empty()) mopt.threads = static_cast<int>(usv::parse_long(mc_threads, 0, 1024, "--threads"));
       if (mc_keep >= 0) mopt.keep = mc_keep;
       if (!shard.empty()) {
         const auto slash = shard.find('/');
+        const std::string bad = "--shard: expected k/n with 1 <= k <= n, e.g. 1/2 (got \"" + shard + "\")";
+        if (slash == std::string::npos) throw usv::InputError(bad);
         try {
-          if (slash == std::string::npos) throw std::invalid_argument("no slash");
-          mopt.shard_k = std::stol(shard.substr(0, slash));
-          mopt.shard_n = std::stol(shard.substr(slash + 1));
-        } catch (const std::exception&) {
-          throw usv::InputError("--shard: expected k/n, e.g. 1/2 (got \"" + shard + "\")");
+          mopt.shard_n = usv::parse_long(shard.substr(slash + 1), 1, 1000000000L, "--shard");
+          mopt.shard_k = usv::parse_long(shard.substr(0, slash), 1, mopt.shard_n, "--shard");
+        } catch (const usv::InputError&) {
+          throw usv::InputError(bad);
         }
       }
       mopt.figures = !mc_no_figures;
       mopt.progress = usv::progress_wanted();
+      const usv::OutputLock lock(mopt.out);
       const auto r = usv::montecarlo(mopt);
+      usv::throw_if_interrupted();
       const double rate = r.wall_seconds > 0 ? r.tasks_run / r.wall_seconds : 0.0;
       if (!r.finalized) {
         std::fprintf(stderr, "montecarlo: %ld of %ld tasks done; run again with --resume to finish\n", r.tasks_done,
@@ -178,24 +209,42 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (merge->parsed()) {
+      const usv::OutputLock lock(merge_out);
       const auto r = usv::merge_shards(merge_dirs, merge_out, !merge_no_figures);
+      usv::throw_if_interrupted();
       std::printf("merge: %ld rows into %s (%ld diverged)\n", r.tasks_done, merge_out.c_str(), r.diverged);
       return kExitOk;
     }
     if (rep->parsed()) {
       if (rep_t_final > 0) ropt.t_final = rep_t_final;
+      if (!rep_threads.empty()) ropt.threads = static_cast<int>(usv::parse_long(rep_threads, 0, 1024, "--threads"));
       ropt.figures = !no_figures;
       ropt.progress = usv::progress_wanted();
+      const usv::OutputLock lock(ropt.out);
       const int diverged = usv::reproduce(ropt);
+      usv::throw_if_interrupted();
       std::printf("reproduce: report in %s/report.md (%d run(s) diverged; see the report)\n", ropt.out.c_str(),
                   diverged);
       return kExitOk;
     }
+  } catch (const usv::Interrupted& e) {
+    std::fprintf(stderr, "usvbench: %s; temporaries removed\n", e.what());
+    return e.exit_code();
+  } catch (const usv::OutputFolderBusy& e) {
+    std::fprintf(stderr, "usvbench: error: %s\n", e.what());
+    return kExitBusy;
   } catch (const usv::InputError& e) {
     std::fprintf(stderr, "usvbench: error: %s\n", e.what());
     return kExitBadInput;
+  } catch (const usv::IoError& e) {
+    std::fprintf(stderr, "usvbench: I/O error: %s\n", usv::printable(e.what()).c_str());
+    return kExitIo;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "usvbench: failure: %s\n", e.what());
+    if (const int sig = usv::interrupt_signal()) {  // a worker stopped on the signal and reported it as a failure
+      std::fprintf(stderr, "usvbench: interrupted (%s)\n", usv::printable(e.what()).c_str());
+      return 128 + sig;
+    }
+    std::fprintf(stderr, "usvbench: failure: %s\n", usv::printable(e.what()).c_str());
     return kExitFailure;
   }
   return kExitFailure;
