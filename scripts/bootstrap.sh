@@ -3,7 +3,8 @@
 # Debian's archive). Safe to run again: it only installs what is missing.
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libnlopt-cxx-dev libbenchmark-dev
-          libgtest-dev libcli11-dev python3-matplotlib python3-numpy)
+          libgtest-dev libcli11-dev python3-matplotlib python3-numpy
+          clang-14 libfuzzer-14-dev libomp-14-dev)  # the last three: scripts/fuzz.sh
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
