@@ -29,7 +29,7 @@ struct RunOptions {
 // simulation.output_interval) when the estimate exceeds kMaxTrajectoryBytes
 // (2 GB) or the free space of the output folder's file system; --force lifts
 // both checks.
-constexpr double kTrajectoryBytesPerRow = 350;
+constexpr double kTrajectoryBytesPerRow = 600;  // measured: 581 bytes per row for paper_straight
 constexpr double kMaxTrajectoryBytes = 2e9;
 double estimated_trajectory_rows(const SimulationParams& sim);
 void check_output_size(const Scenario& s, const std::string& out_dir);
