@@ -48,10 +48,13 @@ bool pid_alive(long pid) {
   return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
 }
 
-// The PID of a temporary name (".x.tmp123" or "x.tmp123"), or -1.
+// The PID of one of our temporary names (".NAME.tmp123"), or -1. Only hidden
+// names count, so that a user's own "notes.tmp42" in a folder given as --out is never touched.
 long temporary_pid(const std::string& name) {
   const auto pos = name.rfind(".tmp");
-  if (pos == std::string::npos || pos == 0 || pos + 4 >= name.size() || name.size() - pos > 4 + 10) return -1;
+  if (name.size() < 2 || name[0] != '.' || pos == std::string::npos || pos <= 1 || pos + 4 >= name.size() ||
+      name.size() - pos > 4 + 10)
+    return -1;
   long pid = 0;
   for (std::size_t i = pos + 4; i < name.size(); ++i) {
     if (name[i] < '0' || name[i] > '9') return -1;

@@ -44,7 +44,7 @@ std::string temporary_name(const std::string& path);
 // Writes one file atomically (temporary name in the same folder, fsync, then rename).
 void write_file_atomic(const std::string& path, const std::string& text);
 
-// Removes temporaries (NAME.tmpPID, .NAME.tmpPID) left in dir and its
+// Removes temporaries (.NAME.tmpPID) left in dir and its
 // subfolders (3 levels) by processes that are no longer alive. Returns how many.
 int remove_stale_temporaries(const std::string& dir);
 

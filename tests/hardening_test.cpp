@@ -251,7 +251,8 @@ TEST(CheckedWrites, StaleTemporariesOfDeadProcessesAreRemoved) {
                            d / "runs" / "a" / (".metrics.json.tmp" + dead), d / (".keep.tmp" + alive),
                            d / "notes.tmp", d / "data.csv"})
     std::ofstream(p) << "x";
-  EXPECT_EQ(remove_stale_temporaries(d.string()), 3);
+  EXPECT_EQ(remove_stale_temporaries(d.string()), 2);
+  EXPECT_TRUE(fs::exists(d / ("report.md.tmp" + dead)));  // not our (hidden) naming: left alone
   EXPECT_FALSE(fs::exists(d / (".trajectory.csv.tmp" + dead)));
   EXPECT_FALSE(fs::exists(d / "runs" / "a" / (".metrics.json.tmp" + dead)));
   EXPECT_TRUE(fs::exists(d / (".keep.tmp" + alive)));
