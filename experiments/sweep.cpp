@@ -179,7 +179,9 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
   build_scenario(s.base);  // validate early, naming the key
   double runs = static_cast<double>(s.runs);
   rd("runs", runs);
-  if (!(runs >= 1) || std::floor(runs) != runs) fail_key("", "runs", "must be a positive integer");
+  // Bounded before the cast: a double beyond long's range would be undefined behaviour (found by fuzz_sweep).
+  if (!(runs >= 1 && runs <= 1e9) || std::floor(runs) != runs)
+    fail_key("", "runs", "must be an integer in [1, 1000000000] (got " + format_number(runs) + ")");
   s.runs = static_cast<long>(runs);
   if (const json* seed = rd.find("seed")) s.seed = seed_from_json(*seed, "seed");
   rd("keep", s.keep);

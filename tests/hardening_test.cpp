@@ -392,6 +392,14 @@ TEST(SweepChecks, ConfigurationNamesAreSafeFolderNames) {
   EXPECT_NO_THROW(sweep_from_json(s, test::source_path("sweeps")));
 }
 
+TEST(SweepChecks, RunsBeyondTheIntegerRangeAreRejected) {  // fuzz_sweep: UB in the double -> long cast
+  json s = small_sweep();
+  s["runs"] = 2.0555555555555556e43;
+  EXPECT_NE(error_of([&] { sweep_from_json(s, test::source_path("sweeps")); }).find("runs: must be an integer in [1, "
+                                                                                    "1000000000]"),
+            std::string::npos);
+}
+
 TEST(SweepChecks, SeedInSweepFileTakesTheFullRange) {
   json s = small_sweep();
   s["seed"] = json::parse("18446744073709551615");
