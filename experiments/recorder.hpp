@@ -14,14 +14,15 @@ namespace usv {
 
 class CsvRecorder final : public SampleSink {
  public:
-  // Throws std::runtime_error; at most ControlDiagnostics::kMaxExtra extra names
-  // (std::invalid_argument otherwise).
+  // Every write is checked: IoError (core/io.hpp) with the system's reason.
+  // on_sample throws Interrupted (core/interrupt.hpp) once SIGINT/SIGTERM arrived.
+  // At most ControlDiagnostics::kMaxExtra extra names (std::invalid_argument otherwise).
   explicit CsvRecorder(const std::string& path, std::vector<std::string> extra_names = {});
   ~CsvRecorder() override;
   CsvRecorder(const CsvRecorder&) = delete;
   CsvRecorder& operator=(const CsvRecorder&) = delete;
   void on_sample(const Sample& s) override;
-  void close();
+  void close();  // flush, fsync, close: checked
   static const char* header();  // the columns every trajectory has
   static std::string header(const std::vector<std::string>& extra_names);
 
