@@ -1,14 +1,15 @@
-// Timings of the hot path (Release build): one closed-loop derivative
-// evaluation (plant + binn_ntsm + neso), one RK4 step, and the whole
-// paper_straight run (100 s, dt 1e-3, RK4). Run with
-//   build/benchmarks/usvbench_benchmarks --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+// The original fixed-state timings (Release build), kept for comparison with
+// older numbers: one closed-loop derivative evaluation (plant + binn_ntsm +
+// neso) and one RK4 step at one hand-made mid-run state. The registered family
+// (bench_suite.hpp) times every controller x observer over recorded states and
+// the whole runs (run/paper_straight/rk4 ...). Run with
+//   build/benchmarks/usvbench_benchmarks --benchmark_filter=BM_ --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <string>
 
 #include "experiments/closed_loop.hpp"
-#include "experiments/run.hpp"
 #include "integrators/rk4.hpp"
 
 namespace {
@@ -59,15 +60,5 @@ void BM_Rk4Step(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Rk4Step);
-
-void BM_PaperRun(benchmark::State& state, const char* name) {
-  const usv::Scenario s = usv::build_scenario(scenario(name));
-  for (auto _ : state) {
-    const auto r = usv::run_in_memory(s);
-    benchmark::DoNotOptimize(r.metrics[usv::Metric::iae]);
-  }
-}
-BENCHMARK_CAPTURE(BM_PaperRun, paper_straight, "paper_straight")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PaperRun, paper_circle, "paper_circle")->Unit(benchmark::kMillisecond);
 
 }  // namespace

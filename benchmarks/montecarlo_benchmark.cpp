@@ -1,7 +1,8 @@
 // Monte Carlo throughput: runs per second of the shipped sweep
 // (sweeps/paper_straight_mc.json, 4 configurations, full 100 s runs) at 1 and
 // 2 threads. Each iteration is a fresh sweep of 16 runs x 4 configurations
-// into a temporary folder (no figures).
+// into a temporary folder (no figures). Registered by bench_suite.cpp's
+// register_all() as montecarlo/threads:1 and montecarlo/threads:2.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -10,8 +11,11 @@
 
 #include <unistd.h>
 
+#include "benchmarks/bench_suite.hpp"
 #include "experiments/montecarlo.hpp"
 #include "experiments/scenario.hpp"
+
+namespace usv::bench {
 
 namespace {
 
@@ -40,6 +44,20 @@ void BM_MonteCarloShippedSweep(benchmark::State& state) {
   state.counters["runs_per_second"] = benchmark::Counter(static_cast<double>(tasks), benchmark::Counter::kIsRate);
   fs::remove(file);
 }
-BENCHMARK(BM_MonteCarloShippedSweep)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
+
+void register_montecarlo(std::vector<BenchInfo>& out) {
+  for (int threads : {1, 2}) {
+    const std::string name = "montecarlo/threads:" + std::to_string(threads);
+    benchmark::RegisterBenchmark(name.c_str(), BM_MonteCarloShippedSweep)
+        ->Arg(threads)
+        ->Unit(benchmark::kSecond)
+        ->UseRealTime()
+        ->Iterations(1);
+    out.push_back({name, "sweep", "-", "-", "montecarlo:" + std::to_string(threads) + "thread" +
+                                                    (threads > 1 ? "s" : ""), true});
+  }
+}
+
+}  // namespace usv::bench
