@@ -55,6 +55,11 @@ target_compile_definitions(usvbench_core PUBLIC
 add_executable(usvbench cli/main.cpp)
 target_link_libraries(usvbench PRIVATE usvbench_core CLI11::CLI11)
 target_compile_options(usvbench PRIVATE ${USV_WARNINGS})
+if(USVBENCH_BUILD_BENCHMARKS)
+  # `usvbench bench` runs the benchmark family in-process (benchmarks/bench_runner.*).
+  target_link_libraries(usvbench PRIVATE usvbench_bench benchmark::benchmark)
+  target_compile_definitions(usvbench PRIVATE USVBENCH_HAVE_BENCHMARKS=1)
+endif()
 
 if(USVBENCH_BUILD_TESTS)
   enable_testing()

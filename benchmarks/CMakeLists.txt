@@ -1,3 +1,29 @@
-add_executable(usvbench_benchmarks closed_loop_benchmark.cpp montecarlo_benchmark.cpp)
-target_link_libraries(usvbench_benchmarks PRIVATE usvbench_core benchmark::benchmark benchmark::benchmark_main)
+# The benchmark family lives in one library shared by usvbench_benchmarks and
+# `usvbench bench` (cli/main.cpp).
+
+# Build facts for the benchmark context, fixed at configure time.
+set(USV_GIT_COMMIT "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE USV_GIT_OUT OUTPUT_STRIP_TRAILING_WHITESPACE
+                  RESULT_VARIABLE USV_GIT_RC ERROR_QUIET)
+  if(USV_GIT_RC EQUAL 0 AND USV_GIT_OUT)
+    set(USV_GIT_COMMIT "${USV_GIT_OUT}")
+  endif()
+endif()
+set(USV_BENCH_BUILD_TYPE "${CMAKE_BUILD_TYPE}")
+string(TOUPPER "${CMAKE_BUILD_TYPE}" USV_BT_UPPER)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${USV_BT_UPPER}}" USV_BENCH_CXX_FLAGS)
+string(REPLACE "\"" "\\\"" USV_BENCH_CXX_FLAGS "${USV_BENCH_CXX_FLAGS}")
+configure_file(bench_build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/bench_build_info.hpp @ONLY)
+
+add_library(usvbench_bench STATIC bench_suite.cpp bench_runner.cpp montecarlo_benchmark.cpp)
+target_include_directories(usvbench_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(usvbench_bench PUBLIC usvbench_core benchmark::benchmark)
+target_compile_options(usvbench_bench PRIVATE ${USV_WARNINGS})
+
+add_executable(usvbench_benchmarks benchmarks_main.cpp closed_loop_benchmark.cpp)
+target_link_libraries(usvbench_benchmarks PRIVATE usvbench_bench benchmark::benchmark)
 target_compile_options(usvbench_benchmarks PRIVATE ${USV_WARNINGS})

@@ -15,6 +15,9 @@
 #include "experiments/run.hpp"
 #include "observers/observer.hpp"
 #include "references/reference.hpp"
+#ifdef USVBENCH_HAVE_BENCHMARKS
+#include "benchmarks/bench_runner.hpp"
+#endif
 
 namespace {
 
@@ -125,6 +128,28 @@ int main(int argc, char** argv) {
   merge->add_option("--out,-o", merge_out, "Output folder")->required();
   merge->add_flag("--no-figures", merge_no_figures, "Skip the matplotlib figures");
 
+  auto* bench = app.add_subcommand(
+      "bench",
+      "Time every controller x observer (control update, closed-loop derivative, RK4 step over ~1000 states "
+      "recorded from a paper_straight run), whole paper runs (RK4, DP5), cost scaling and Monte Carlo "
+      "throughput with Google Benchmark; writes bench.json, timing.csv, timing.md, figures/timing.png");
+  std::string bench_out, bench_filter;
+  int bench_reps = 1;
+  bool bench_no_figures = false;
+  bench->add_option("--out,-o", bench_out, "Output folder")->required();
+  bench->add_option("--filter", bench_filter,
+                    "Only benchmarks whose name matches this regex, e.g. '^control/' or 'binn_ntsm.binn/neso' "
+                    "(names: control|derivative|rk4_step/<controller[.derivatives]>/<observer>, "
+                    "run/<scenario>/<rk4|dp5>, scaling/..., montecarlo/threads:<n>)");
+  bench->add_option("--repetitions", bench_reps, "Repetitions of every benchmark (median, min, max over them)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  bench->add_flag("--no-figures", bench_no_figures, "Skip figures/timing.png");
+  bench->allow_extras();
+  bench->footer(
+      "Further Google Benchmark flags are passed through, e.g. --benchmark_min_time=0.05 or "
+      "--benchmark_list_tests=true. Timings on a shared machine are noisy: compare instruction counts "
+      "(scripts/instructions.sh, valgrind callgrind) across versions. Warns when the build is not Release.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -181,6 +206,22 @@ int main(int argc, char** argv) {
       const auto r = usv::merge_shards(merge_dirs, merge_out, !merge_no_figures);
       std::printf("merge: %ld rows into %s (%ld diverged)\n", r.tasks_done, merge_out.c_str(), r.diverged);
       return kExitOk;
+    }
+    if (bench->parsed()) {
+#ifdef USVBENCH_HAVE_BENCHMARKS
+      usv::bench::BenchOptions bo;
+      bo.out = bench_out;
+      bo.filter = bench_filter;
+      bo.repetitions = bench_reps;
+      bo.benchmark_args = bench->remaining();
+      bo.figures = !bench_no_figures;
+      usv::bench::run_bench(bo);
+      return kExitOk;
+#else
+      std::fprintf(stderr, "usvbench: bench was not built (configure with -DUSVBENCH_BUILD_BENCHMARKS=ON and "
+                           "libbenchmark-dev installed)\n");
+      return kExitFailure;
+#endif
     }
     if (rep->parsed()) {
       if (rep_t_final > 0) ropt.t_final = rep_t_final;

@@ -1,0 +1,306 @@
+#include "benchmarks/bench_runner.hpp"
+
+#include <benchmark/benchmark.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "analysis/report.hpp"
+#include "bench_build_info.hpp"
+#include "experiments/output_dir.hpp"
+#include "experiments/scenario.hpp"
+
+extern char** environ;
+
+namespace usv::bench {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) {
+        std::string v = line.substr(colon + 1);
+        v.erase(0, v.find_first_not_of(" \t"));
+        return v;
+      }
+    }
+  }
+  return "unknown";
+}
+
+double to_ns(double v, const std::string& unit) {
+  if (unit == "us") return v * 1e3;
+  if (unit == "ms") return v * 1e6;
+  if (unit == "s") return v * 1e9;
+  return v;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Readable ns: integers from 100 ns, 3 significant digits below.
+std::string ns(double v) {
+  if (!std::isfinite(v)) return "—";
+  char b[64];
+  if (v >= 100) std::snprintf(b, sizeof b, "%.0f", v);
+  else std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+std::string pct(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.2g %%", v);
+  return b;
+}
+
+std::string ms(double v_ns) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.1f", v_ns / 1e6);
+  return b;
+}
+
+}  // namespace
+
+std::map<std::string, std::string> build_context() {
+  return {{"cpu_model", cpu_model()},
+          {"usvbench_build_type", USVBENCH_BUILD_TYPE},
+          {"compiler", USVBENCH_COMPILER},
+          {"compiler_flags", USVBENCH_CXX_FLAGS},
+          {"git_commit", USVBENCH_GIT_COMMIT},
+          {"timing_note",
+           "shared machine: wall and CPU times vary with other load; instruction counts "
+           "(scripts/instructions.sh, callgrind) are the stable figure"}};
+}
+
+int spawn_and_wait(const std::vector<std::string>& args) {
+  if (args.empty()) return -1;
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<TimingRow> timing_rows(const json& bench_json, const std::vector<BenchInfo>& infos) {
+  std::map<std::string, BenchInfo> by_name;
+  for (const auto& i : infos) by_name[i.name] = i;
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<double>> times;
+  std::map<std::string, json> counters;
+  static const std::vector<std::string> standard = {
+      "name", "family_index", "per_family_instance_index", "run_name", "run_type", "repetitions",
+      "repetition_index", "threads", "iterations", "real_time", "cpu_time", "time_unit",
+      "aggregate_name", "aggregate_unit", "error_occurred", "error_message", "label"};
+  for (const json& b : bench_json.value("benchmarks", json::array())) {
+    if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
+    const std::string name = b.value("run_name", b.value("name", ""));
+    if (!times.count(name)) order.push_back(name);
+    const auto it = by_name.find(name);
+    const bool real = it != by_name.end() && it->second.real_time;
+    times[name].push_back(to_ns(b.value(real ? "real_time" : "cpu_time", 0.0), b.value("time_unit", "ns")));
+    json c = json::object();
+    for (const auto& [k, v] : b.items())
+      if (std::find(standard.begin(), standard.end(), k) == standard.end()) c[k] = v;
+    counters[name] = c;
+  }
+  std::vector<TimingRow> rows;
+  for (const auto& name : order) {
+    TimingRow r;
+    const auto it = by_name.find(name);
+    r.info = it != by_name.end() ? it->second : BenchInfo{name, "-", "-", "-", "other"};
+    const auto& v = times[name];
+    r.median_ns = median(v);
+    r.min_ns = *std::min_element(v.begin(), v.end());
+    r.max_ns = *std::max_element(v.begin(), v.end());
+    r.repetitions = static_cast<int>(v.size());
+    r.counters = counters[name];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string timing_csv(const std::vector<TimingRow>& rows) {
+  std::ostringstream o;
+  o << "benchmark,controller,derivatives,observer,kind,median_ns,min_ns,max_ns,repetitions,time\n";
+  char b[64];
+  auto num = [&](double v) {
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  for (const auto& r : rows)
+    o << r.info.name << "," << r.info.controller << "," << r.info.derivatives << "," << r.info.observer << ","
+      << r.info.kind << "," << num(r.median_ns) << "," << num(r.min_ns) << "," << num(r.max_ns) << ","
+      << r.repetitions << "," << (r.info.real_time ? "real" : "cpu") << "\n";
+  return o.str();
+}
+
+std::string timing_md(const std::vector<TimingRow>& rows, const json& context) {
+  Report rep("usvbench timing");
+  auto ctx = [&](const char* k) {
+    if (!context.contains(k)) return std::string("?");
+    return context[k].is_string() ? context[k].get<std::string>() : context[k].dump();
+  };
+  rep.paragraph("Commit `" + ctx("git_commit") + "`, " + ctx("usvbench_build_type") + " build, " + ctx("compiler") +
+                " `" + ctx("compiler_flags") + "`, " + ctx("cpu_model") + " (" + ctx("num_cpus") + " CPUs), " +
+                ctx("date") + ".");
+  rep.paragraph("Medians over the repetitions, with min–max, of CPU time per iteration (real time for Monte "
+                "Carlo). This machine is shared: times vary with other load, so compare instruction counts "
+                "(`scripts/instructions.sh`) across versions. Each per-state benchmark cycles over ~1000 "
+                "closed-loop states recorded from a paper_straight run with that controller and observer.");
+
+  // Controller x observer tables.
+  std::vector<std::string> ctrls, obs;
+  std::map<std::string, std::map<std::string, std::map<std::string, const TimingRow*>>> cell;  // kind, ctrl, obs
+  for (const auto& r : rows) {
+    const auto& k = r.info.kind;
+    if (k != "control" && k != "derivative" && k != "rk4_step") continue;
+    const std::string c = r.info.derivatives == "-" ? r.info.controller : r.info.controller + "." + r.info.derivatives;
+    if (std::find(ctrls.begin(), ctrls.end(), c) == ctrls.end()) ctrls.push_back(c);
+    if (std::find(obs.begin(), obs.end(), r.info.observer) == obs.end()) obs.push_back(r.info.observer);
+    cell[k][c][r.info.observer] = &r;
+  }
+  auto grid = [&](const std::string& kind, const std::string& title, auto&& show) {
+    if (!cell.count(kind)) return;
+    rep.heading(title);
+    std::vector<std::string> header = {"controller"};
+    header.insert(header.end(), obs.begin(), obs.end());
+    std::vector<std::vector<std::string>> body;
+    for (const auto& c : ctrls) {
+      std::vector<std::string> line = {c};
+      for (const auto& o : obs) {
+        const auto& m = cell[kind][c];
+        line.push_back(m.count(o) ? show(*m.at(o)) : "—");
+      }
+      body.push_back(line);
+    }
+    rep.table(header, body);
+  };
+  auto med_range = [](const TimingRow& r) {
+    return ns(r.median_ns) + " (" + ns(r.min_ns) + "–" + ns(r.max_ns) + ")";
+  };
+  grid("control", "Control update (ClosedLoop::control: controller + observer), ns", med_range);
+  grid("control", "Share of a 1 ms / 10 ms control period used by one control update", [](const TimingRow& r) {
+    return pct(100 * r.median_ns / 1e6) + " / " + pct(100 * r.median_ns / 1e7);
+  });
+  grid("derivative", "Closed-loop derivative (plant + controller + observer), ns", med_range);
+  grid("rk4_step", "One RK4 step (4 derivatives), ns", med_range);
+
+  // Whole runs and scaling.
+  std::vector<std::vector<std::string>> runs;
+  for (const auto& r : rows) {
+    const auto& k = r.info.kind;
+    if (k.rfind("run:", 0) != 0 && k.rfind("horizon:", 0) != 0 && k.rfind("dt:", 0) != 0) continue;
+    const double steps = r.counters.value("steps", 0.0), sim_s = r.counters.value("simulated_s", 0.0);
+    runs.push_back({r.info.name, ms(r.median_ns) + " (" + ms(r.min_ns) + "–" + ms(r.max_ns) + ")",
+                    std::to_string(static_cast<long>(steps)),
+                    sim_s > 0 ? ms(r.median_ns / sim_s) : "—", steps > 0 ? ns(r.median_ns / steps) : "—"});
+  }
+  if (!runs.empty()) {
+    rep.heading("Whole runs (binn_ntsm + neso, metrics only)");
+    rep.table({"run", "median ms (min–max)", "steps", "ms per simulated s", "ns per step"}, runs);
+  }
+
+  // Monte Carlo throughput.
+  std::map<int, double> rate;
+  std::vector<std::vector<std::string>> mc;
+  for (const auto& r : rows) {
+    if (r.info.kind.rfind("montecarlo:", 0) != 0) continue;
+    const int threads = std::atoi(r.info.name.substr(r.info.name.find(':') + 1).c_str());
+    const double rps = r.counters.value("runs_per_second", 0.0);
+    rate[threads] = rps;
+    char b[64];
+    std::snprintf(b, sizeof b, "%.2f", rps);
+    mc.push_back({r.info.name, std::to_string(threads), b, ms(r.median_ns)});
+  }
+  if (!mc.empty()) {
+    rep.heading("Monte Carlo (shipped straight sweep, 16 runs x 4 configurations)");
+    rep.table({"benchmark", "threads", "runs/s", "wall ms"}, mc);
+    if (rate.count(1) && rate.count(2) && rate[1] > 0) {
+      char b[128];
+      std::snprintf(b, sizeof b, "Parallel efficiency on 2 threads: %.2f / (2 x %.2f) = %.2f.", rate[2], rate[1],
+                    rate[2] / (2 * rate[1]));
+      rep.paragraph(b);
+    }
+  }
+  return rep.markdown();
+}
+
+int run_bench(const BenchOptions& opt) {
+  if (opt.out.empty()) throw InputError("bench: --out DIR is required");
+  if (opt.repetitions < 1) throw InputError("bench: --repetitions must be >= 1");
+  for (const auto& a : opt.benchmark_args) {
+    if (a.rfind("--benchmark_", 0) != 0)
+      throw InputError("bench: unknown argument \"" + a + "\" (only --benchmark_* flags are passed through)");
+    for (const char* r : {"--benchmark_out", "--benchmark_filter", "--benchmark_repetitions"})
+      if (a.rfind(r, 0) == 0)
+        throw InputError("bench: " + a + " is set by usvbench bench itself (use --out, --filter, --repetitions)");
+  }
+  if (std::string(USVBENCH_BUILD_TYPE) != "Release")
+    std::fprintf(stderr,
+                 "usvbench bench: warning: this is a %s build, not Release; its timings are not representative "
+                 "(configure with -DCMAKE_BUILD_TYPE=Release)\n",
+                 *USVBENCH_BUILD_TYPE ? USVBENCH_BUILD_TYPE : "untyped");
+
+  OutputDir dir(opt.out);
+  const std::string json_tmp = dir.staged("bench.json");
+  std::vector<std::string> args = {"usvbench bench", "--benchmark_out=" + json_tmp, "--benchmark_out_format=json",
+                                   "--benchmark_repetitions=" + std::to_string(opt.repetitions)};
+  if (!opt.filter.empty()) args.push_back("--benchmark_filter=" + opt.filter);
+  args.insert(args.end(), opt.benchmark_args.begin(), opt.benchmark_args.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int argc = static_cast<int>(args.size());
+  benchmark::Initialize(&argc, argv.data());
+  if (argc > 1) throw InputError(std::string("bench: unrecognised benchmark flag ") + argv[1]);
+
+  const auto& infos = register_all();
+  const auto context = build_context();
+  for (const auto& [k, v] : context) benchmark::AddCustomContext(k, v);
+  const std::size_t n = benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (n == 0) throw InputError("bench: --filter \"" + opt.filter + "\" matches no benchmark (see --benchmark_list_tests)");
+
+  json bj = load_json_file(json_tmp);
+  const auto rows = timing_rows(bj, infos);
+  dir.write_text("timing.csv", timing_csv(rows));
+  dir.write_text("timing.md", timing_md(rows, bj.value("context", json::object())));
+  dir.commit();
+
+  if (opt.figures) {
+    const std::string script = std::string(USVBENCH_SOURCE_DIR) + "/analysis/plot_timing.py";
+    const int rc = spawn_and_wait({USVBENCH_PYTHON, script, opt.out});
+    if (rc != 0)
+      std::fprintf(stderr,
+                   "usvbench bench: warning: %s %s failed (exit %d); no figures/timing.png "
+                   "(python3-matplotlib installed? see scripts/bootstrap.sh)\n",
+                   USVBENCH_PYTHON, script.c_str(), rc);
+  }
+  std::printf("bench: %zu benchmarks; bench.json, timing.csv, timing.md%s in %s\n", n,
+              opt.figures ? ", figures/timing.png" : "", opt.out.c_str());
+  return static_cast<int>(n);
+}
+
+}  // namespace usv::bench
