@@ -15,6 +15,7 @@
 
 #include "analysis/report.hpp"
 #include "bench_build_info.hpp"
+#include "experiments/bench_claim.hpp"
 #include "experiments/output_dir.hpp"
 #include "experiments/scenario.hpp"
 
@@ -286,7 +287,16 @@ int run_bench(const BenchOptions& opt) {
   json bj = load_json_file(json_tmp);
   const auto rows = timing_rows(bj, infos);
   dir.write_text("timing.csv", timing_csv(rows));
-  dir.write_text("timing.md", timing_md(rows, bj.value("context", json::object())));
+  std::string md = timing_md(rows, bj.value("context", json::object()));
+  if (opt.filter.empty()) {
+    // The full run also evaluates the paper's computational claim (experiments/bench_claim.hpp).
+    const ClaimResult c10 = evaluate_binn_cost_claim();
+    dir.write_json("claim_c10.json", claims_json({c10}));
+    md += "\n## Claim " + c10.id + ": " + c10.verdict + "\n\n" + c10.claim + ".\n\nMeasurement: " + c10.measurement +
+          "\n\nNumbers: " + c10.numbers + "\n";
+    std::printf("bench: claim %s %s (%s)\n", c10.id.c_str(), c10.verdict.c_str(), c10.numbers.c_str());
+  }
+  dir.write_text("timing.md", md);
   dir.commit();
 
   if (opt.figures) {
