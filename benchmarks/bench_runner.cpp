@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <sstream>
 
 #include "analysis/report.hpp"
@@ -72,6 +73,11 @@ std::string pct(double v) {
   return b;
 }
 
+double number(const json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : 0.0;
+}
+
 std::string ms(double v_ns) {
   char b[64];
   std::snprintf(b, sizeof b, "%.1f", v_ns / 1e6);
@@ -89,6 +95,13 @@ std::map<std::string, std::string> build_context() {
           {"timing_note",
            "shared machine: wall and CPU times vary with other load; instruction counts "
            "(scripts/instructions.sh, callgrind) are the stable figure"}};
+}
+
+// Google Benchmark writes NaN (e.g. the cv of a counter that is 0 in every
+// repetition) and infinities as bare literals, which is not JSON: make them null.
+std::string sanitize_benchmark_json(const std::string& text) {
+  static const std::regex bad(R"((:\s*)-?(NaN|nan|Infinity|inf)\b)");
+  return std::regex_replace(text, bad, "$1null");
 }
 
 int spawn_and_wait(const std::vector<std::string>& args) {
@@ -109,22 +122,25 @@ std::vector<TimingRow> timing_rows(const json& bench_json, const std::vector<Ben
   for (const auto& i : infos) by_name[i.name] = i;
   std::vector<std::string> order;
   std::map<std::string, std::vector<double>> times;
-  std::map<std::string, json> counters;
+  std::map<std::string, std::map<std::string, std::vector<double>>> counter_values;
   static const std::vector<std::string> standard = {
       "name", "family_index", "per_family_instance_index", "run_name", "run_type", "repetitions",
       "repetition_index", "threads", "iterations", "real_time", "cpu_time", "time_unit",
       "aggregate_name", "aggregate_unit", "error_occurred", "error_message", "label"};
   for (const json& b : bench_json.value("benchmarks", json::array())) {
     if (b.value("run_type", "iteration") != "iteration" || b.value("error_occurred", false)) continue;
-    const std::string name = b.value("run_name", b.value("name", ""));
+    std::string name = b.value("run_name", b.value("name", ""));
+    // Google Benchmark appends /<arg>/iterations:<n>/real_time to some names: map back to the registered one.
+    if (!by_name.count(name))
+      for (const auto& [n, i] : by_name)
+        if (name.rfind(n + "/", 0) == 0) name = n;
     if (!times.count(name)) order.push_back(name);
     const auto it = by_name.find(name);
     const bool real = it != by_name.end() && it->second.real_time;
-    times[name].push_back(to_ns(b.value(real ? "real_time" : "cpu_time", 0.0), b.value("time_unit", "ns")));
-    json c = json::object();
+    times[name].push_back(to_ns(number(b, real ? "real_time" : "cpu_time"), b.value("time_unit", "ns")));
     for (const auto& [k, v] : b.items())
-      if (std::find(standard.begin(), standard.end(), k) == standard.end()) c[k] = v;
-    counters[name] = c;
+      if (std::find(standard.begin(), standard.end(), k) == standard.end() && v.is_number())
+        counter_values[name][k].push_back(v.get<double>());
   }
   std::vector<TimingRow> rows;
   for (const auto& name : order) {
@@ -136,7 +152,7 @@ std::vector<TimingRow> timing_rows(const json& bench_json, const std::vector<Ben
     r.min_ns = *std::min_element(v.begin(), v.end());
     r.max_ns = *std::max_element(v.begin(), v.end());
     r.repetitions = static_cast<int>(v.size());
-    r.counters = counters[name];
+    for (const auto& [k, vals] : counter_values[name]) r.counters[k] = median(vals);
     rows.push_back(r);
   }
   return rows;
@@ -213,7 +229,7 @@ std::string timing_md(const std::vector<TimingRow>& rows, const json& context) {
   for (const auto& r : rows) {
     const auto& k = r.info.kind;
     if (k.rfind("run:", 0) != 0 && k.rfind("horizon:", 0) != 0 && k.rfind("dt:", 0) != 0) continue;
-    const double steps = r.counters.value("steps", 0.0), sim_s = r.counters.value("simulated_s", 0.0);
+    const double steps = number(r.counters, "steps"), sim_s = number(r.counters, "simulated_s");
     runs.push_back({r.info.name, ms(r.median_ns) + " (" + ms(r.min_ns) + "–" + ms(r.max_ns) + ")",
                     std::to_string(static_cast<long>(steps)),
                     sim_s > 0 ? ms(r.median_ns / sim_s) : "—", steps > 0 ? ns(r.median_ns / steps) : "—"});
@@ -229,7 +245,7 @@ std::string timing_md(const std::vector<TimingRow>& rows, const json& context) {
   for (const auto& r : rows) {
     if (r.info.kind.rfind("montecarlo:", 0) != 0) continue;
     const int threads = std::atoi(r.info.name.substr(r.info.name.find(':') + 1).c_str());
-    const double rps = r.counters.value("runs_per_second", 0.0);
+    const double rps = number(r.counters, "runs_per_second");
     rate[threads] = rps;
     char b[64];
     std::snprintf(b, sizeof b, "%.2f", rps);
@@ -284,6 +300,18 @@ int run_bench(const BenchOptions& opt) {
   benchmark::Shutdown();
   if (n == 0) throw InputError("bench: --filter \"" + opt.filter + "\" matches no benchmark (see --benchmark_list_tests)");
 
+  const std::string raw = [&] {
+    std::ifstream in(json_tmp, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }();
+  const std::string clean = sanitize_benchmark_json(raw);
+  if (clean != raw) {
+    std::ofstream o(json_tmp, std::ios::binary | std::ios::trunc);
+    o << clean;
+    if (!o) throw std::runtime_error("cannot write " + json_tmp);
+  }
   json bj = load_json_file(json_tmp);
   const auto rows = timing_rows(bj, infos);
   dir.write_text("timing.csv", timing_csv(rows));

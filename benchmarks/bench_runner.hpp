@@ -40,13 +40,17 @@ struct TimingRow {
   BenchInfo info;
   double median_ns = 0, min_ns = 0, max_ns = 0;
   int repetitions = 0;
-  json counters = json::object();  // the last repetition's user counters
+  json counters = json::object();  // user counters, median over the repetitions
 };
 
 // From Google Benchmark's JSON; benchmarks not in `infos` are kept with kind "other".
 std::vector<TimingRow> timing_rows(const json& bench_json, const std::vector<BenchInfo>& infos);
 std::string timing_csv(const std::vector<TimingRow>& rows);
 std::string timing_md(const std::vector<TimingRow>& rows, const json& context);
+
+// Google Benchmark's JSON with its bare NaN/Infinity literals (e.g. the cv of a
+// counter that is 0 in every repetition) replaced by null, so that it parses.
+std::string sanitize_benchmark_json(const std::string& text);
 
 // Runs argv[0] with argv (no shell) and waits; returns its exit code, -1 if it could not run.
 int spawn_and_wait(const std::vector<std::string>& argv);

@@ -121,7 +121,7 @@ void bm_run(benchmark::State& state, const std::string& scenario, const std::vec
     diverged = r.status.diverged;
   }
   state.counters["steps"] = static_cast<double>(steps);
-  state.counters["rejected_steps"] = static_cast<double>(rejected);
+  if (s.sim.integrator == "dp5") state.counters["rejected_steps"] = static_cast<double>(rejected);
   state.counters["simulated_s"] = s.sim.t_final;
   if (diverged) state.SkipWithError("the run diverged");
 }

@@ -103,6 +103,7 @@ TEST(BenchSuite, RegisteredFamilyCoversEveryControllerAndObserver) {
 TEST(BenchRunner, TimingRowsTakeMedianMinMaxOverRepetitionsInNs) {
   const std::vector<bench::BenchInfo> infos = {{"control/a/b", "a", "-", "b", "control"},
                                                {"run/x/rk4", "binn_ntsm", "binn", "neso", "run:x:rk4"}};
+  std::vector<bench::BenchInfo> infos_mc = infos;
   json j = {{"context", {{"git_commit", "abc"}}},
             {"benchmarks",
              {{{"name", "control/a/b"}, {"run_name", "control/a/b"}, {"run_type", "iteration"},
@@ -114,9 +115,15 @@ TEST(BenchRunner, TimingRowsTakeMedianMinMaxOverRepetitionsInNs) {
               {{"name", "control/a/b_median"}, {"run_name", "control/a/b"}, {"run_type", "aggregate"},
                {"cpu_time", 1e9}, {"time_unit", "ns"}},
               {{"name", "run/x/rk4"}, {"run_name", "run/x/rk4"}, {"run_type", "iteration"},
-               {"cpu_time", 2.5}, {"real_time", 3.0}, {"time_unit", "ms"}, {"steps", 1000.0}}}}};
-  const auto rows = bench::timing_rows(j, infos);
-  ASSERT_EQ(rows.size(), 2u);
+               {"cpu_time", 2.5}, {"real_time", 3.0}, {"time_unit", "ms"}, {"steps", 1000.0}},
+              {{"name", "montecarlo/threads:2/2/iterations:1/real_time"},
+               {"run_name", "montecarlo/threads:2/2/iterations:1/real_time"}, {"run_type", "iteration"},
+               {"cpu_time", 1.0}, {"real_time", 8.0}, {"time_unit", "s"}, {"runs_per_second", 8.0}}}}};
+  infos_mc.push_back({"montecarlo/threads:2", "sweep", "-", "-", "montecarlo:2threads", true});
+  const auto rows = bench::timing_rows(j, infos_mc);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2].info.kind, "montecarlo:2threads");
+  EXPECT_DOUBLE_EQ(rows[2].median_ns, 8e9);  // real time for the multi-threaded one
   EXPECT_DOUBLE_EQ(rows[0].median_ns, 200.0);
   EXPECT_DOUBLE_EQ(rows[0].min_ns, 100.0);
   EXPECT_DOUBLE_EQ(rows[0].max_ns, 300.0);
@@ -131,6 +138,17 @@ TEST(BenchRunner, TimingRowsTakeMedianMinMaxOverRepetitionsInNs) {
   EXPECT_NE(md.find("200 (100–300)"), std::string::npos) << md;
   EXPECT_NE(md.find("0.02 % / 0.002 %"), std::string::npos) << md;
   EXPECT_NE(md.find("run/x/rk4"), std::string::npos) << md;
+  EXPECT_NE(md.find("montecarlo/threads:2"), std::string::npos) << md;
+}
+
+TEST(BenchRunner, BareNanAndInfinityFromGoogleBenchmarkBecomeNull) {
+  const std::string raw = "{\"a\": NaN, \"b\": -Infinity, \"c\": inf, \"d\": 1.5, \"name\": \"NaN_x\"}";
+  const json j = json::parse(bench::sanitize_benchmark_json(raw));
+  EXPECT_TRUE(j["a"].is_null());
+  EXPECT_TRUE(j["b"].is_null());
+  EXPECT_TRUE(j["c"].is_null());
+  EXPECT_EQ(j["d"], 1.5);
+  EXPECT_EQ(j["name"], "NaN_x");
 }
 
 #endif
