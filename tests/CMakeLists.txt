@@ -6,6 +6,11 @@ target_link_libraries(usvbench_tests PRIVATE usvbench_core GTest::gtest_main)
 target_compile_options(usvbench_tests PRIVATE ${USV_WARNINGS})
 target_compile_definitions(usvbench_tests PRIVATE USVBENCH_BINARY="$<TARGET_FILE:usvbench>")
 add_dependencies(usvbench_tests usvbench)
+if(USVBENCH_BUILD_BENCHMARKS)
+  # bench_*_test.cpp check the benchmark family and `usvbench bench`.
+  target_link_libraries(usvbench_tests PRIVATE usvbench_bench)
+  target_compile_definitions(usvbench_tests PRIVATE USVBENCH_HAVE_BENCHMARKS=1)
+endif()
 gtest_discover_tests(usvbench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(TARGET usvbench-mpi)
