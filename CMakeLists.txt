@@ -74,7 +74,10 @@ endif()
 # usvbench-mpi: the same commands with Monte Carlo and tuning spread over the
 # ranks of an MPI job (experiments/mpi/). Built when MPI is found; the plain
 # usvbench never links MPI.
-find_package(MPI COMPONENTS CXX QUIET)
+option(USVBENCH_MPI "Build usvbench-mpi when MPI is found" ON)
+if(USVBENCH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
 if(MPI_CXX_FOUND)
   add_library(usvbench_mpi STATIC experiments/mpi/mpi_distributor.cpp)
   target_link_libraries(usvbench_mpi PUBLIC usvbench_core MPI::MPI_CXX)
@@ -83,7 +86,7 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(usvbench-mpi PRIVATE USVBENCH_CLI_MAIN=run_cli)
   target_link_libraries(usvbench-mpi PRIVATE usvbench_mpi CLI11::CLI11)
   target_compile_options(usvbench-mpi PRIVATE ${USV_WARNINGS})
-else()
+elseif(USVBENCH_MPI)
   message(STATUS "MPI not found: usvbench-mpi is not built (apt-get install -y libopenmpi-dev openmpi-bin)")
 endif()
 

@@ -1,5 +1,9 @@
 #include "experiments/journal.hpp"
 
+#include <cerrno>
+
+#include "core/io.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -196,19 +200,21 @@ std::vector<JournalRow> open_journal(const std::string& out, const Sweep& s, con
   return rows;
 }
 
-JournalAppender::JournalAppender(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "ab")) {
-  if (!f_) throw std::runtime_error("cannot append to " + path);
-}
+JournalAppender::JournalAppender(const std::string& path) : path_(path), f_(open_for_writing(path, "ab")) {}
 
 JournalAppender::~JournalAppender() {
   if (f_) std::fclose(f_);
 }
 
+// Each row reaches the operating system before the sweep counts it (a killed
+// process loses no counted row); a full disk is an IoError with its reason.
 void JournalAppender::append(const JournalRow& row) {
   const std::string text = row.line + "\n";
-  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size() || std::fflush(f_) != 0)
-    throw std::runtime_error("cannot write to " + path_);
+  write_all(f_, text, path_);
+  if (std::fflush(f_) != 0) throw_io_error("cannot flush", path_, errno);
 }
+
+void JournalAppender::close() { close_file(f_, path_); }
 
 MergedJournal read_shards(const std::vector<std::string>& dirs) {
   if (dirs.empty()) throw InputError("merge: give at least one shard folder");

@@ -67,7 +67,8 @@ class JournalAppender {
   ~JournalAppender();
   JournalAppender(const JournalAppender&) = delete;
   JournalAppender& operator=(const JournalAppender&) = delete;
-  void append(const JournalRow& row);
+  void append(const JournalRow& row);  // written and flushed, checked (IoError)
+  void close();                         // fsync + close, checked
 
  private:
   std::string path_;

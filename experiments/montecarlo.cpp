@@ -131,6 +131,7 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
              });
   }
   bar.finish();
+  if (journal) journal->close();
 
   MonteCarloResult res;
   res.tasks_total = total;

@@ -1,5 +1,7 @@
 #include "experiments/simulation.hpp"
 
+#include "core/interrupt.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -220,6 +222,8 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
         emit(smp);
       }
       if (!visit_node(r.t1, x)) break;
+      // SIGINT/SIGTERM: stop at the next step (a relaxed atomic load every 256 steps).
+      if ((st.steps & 255) == 0) throw_if_interrupted();
       if (progress && r.t1 >= next_progress) {
         const auto t0 = Clock::now();
         progress(r.t1, sp.t_final);
