@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -73,8 +74,12 @@ struct Score {
 Score score_metrics(const TuneSpec& s, const std::vector<double>& normalisers, const std::vector<RunMetrics>& m,
                     const std::vector<double>& t_final);
 // The metrics of x on `draws` (parallel over draws; deterministic at any thread count).
+// One process: tasks of the run engine; under usvbench-mpi: spread over the ranks
+// by the installed TaskDistributor, every rank receiving every draw's metrics.
 std::vector<RunMetrics> run_draws(const TuneSpec& s, const std::vector<TuneDraw>& draws, const std::vector<double>& x,
                                   int threads);
+// The same for any n scenarios (metrics only, in memory): scenario(i) must be thread-safe.
+std::vector<RunMetrics> run_metrics(long n, int threads, const std::function<json(long)>& scenario);
 
 struct TuneOptions {
   std::string out;
