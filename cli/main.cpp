@@ -9,6 +9,7 @@
 
 #include "controllers/controller.hpp"
 #include "disturbances/disturbance.hpp"
+#include "experiments/compare.hpp"
 #include "experiments/montecarlo.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/reproduce.hpp"
@@ -155,6 +156,23 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   tn->add_flag("--no-figures", tune_no_figures, "Skip the tracks and matplotlib figures");
 
+  auto* cmp = app.add_subcommand("compare",
+                                  "Fair comparison: every controller tunes its own gains (same objective, draws, budget), "
+                                  "then runs on the same held-out draws; claims re-evaluated (docs/tuning.md)");
+  std::string cmp_file;
+  usv::CompareOptions copt;
+  long cmp_budget = 0;
+  long long cmp_seed = -1;
+  bool cmp_no_figures = false;
+  cmp->add_option("compare", cmp_file, "Compare file (JSON, docs/tuning.md)")->required();
+  cmp->add_option("--out,-o", copt.out, "Output folder")->required();
+  cmp->add_option("--budget", cmp_budget, "Evaluations per controller (overrides optimizer.budget)")
+      ->check(CLI::PositiveNumber);
+  cmp->add_option("--threads", copt.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmp->add_option("--seed", cmp_seed, "NLopt seed (overrides optimizer.seed)")->check(CLI::NonNegativeNumber);
+  cmp->add_flag("--resume", copt.resume, "Continue the tunes and the held-out sweep from their journals");
+  cmp->add_flag("--no-figures", cmp_no_figures, "Skip the tracks and matplotlib figures");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -226,6 +244,31 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
         std::fprintf(stderr, "tune: stopped before the end of the budget; best-so-far written; finish with --resume\n");
         return kExitIncomplete;
       }
+      return kExitOk;
+    }
+    if (cmp->parsed()) {
+      std::optional<long> b;
+      std::optional<std::uint64_t> sd;
+      if (cmp_budget > 0) b = cmp_budget;
+      if (cmp_seed >= 0) sd = static_cast<std::uint64_t>(cmp_seed);
+      usv::CompareSpec spec = usv::load_compare(cmp_file, b, sd);
+      copt.figures = !cmp_no_figures;
+      copt.progress = usv::progress_wanted();
+      const auto r = usv::compare(std::move(spec), copt);
+      for (const auto& c : r.controllers) {
+        std::printf("compare: %-10s %ld evaluations; objective on train %.6g -> %.6g", c.name.c_str(),
+                    c.tune.evaluations, c.tune.train_start, c.tune.train_best);
+        if (c.tune.test_start) std::printf(", on test %.6g -> %.6g", *c.tune.test_start, *c.tune.test_best);
+        std::printf("\n");
+      }
+      if (!r.complete) {
+        std::fprintf(stderr, "compare: stopped before the end of a tune; finish with --resume\n");
+        return kExitIncomplete;
+      }
+      std::string changed;
+      for (const auto& id : r.changed_claims) changed += (changed.empty() ? "" : ", ") + id;
+      std::printf("compare: %.1f s; claims changing verdict under tuned gains: %s; report in %s/report.md\n",
+                  r.wall_seconds, changed.empty() ? "none" : changed.c_str(), copt.out.c_str());
       return kExitOk;
     }
     if (merge->parsed()) {
