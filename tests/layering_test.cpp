@@ -1,0 +1,221 @@
+// The folder layering (docs/architecture.md):
+//
+//   core < {plants, references, disturbances, integrators} < {controllers, observers}
+//        < analysis < experiments < {cli, benchmarks}
+//
+// A file may include headers from its own folder and from lower levels only;
+// folders on the same level may not include each other. experiments/mpi counts
+// as experiments. tests/ and fuzz/ sit above everything (they are not scanned,
+// and no source folder may include them). The checker is tested on synthetic
+// include lists first, then run over every .hpp/.cpp of the source folders.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The source folders and their levels.
+const std::map<std::string, int>& levels() {
+  static const std::map<std::string, int> l = {
+      {"core", 0},        {"plants", 1},    {"references", 1}, {"disturbances", 1},
+      {"integrators", 1}, {"controllers", 2}, {"observers", 2}, {"analysis", 3},
+      {"experiments", 4}, {"cli", 5},       {"benchmarks", 5},
+  };
+  return l;
+}
+
+// Above every source folder: may include anything, included by none.
+const std::set<std::string>& top_folders() {
+  static const std::set<std::string> t = {"tests", "fuzz"};
+  return t;
+}
+
+// The layering folder of a path relative to the source root ("experiments/mpi/x.hpp"
+// -> "experiments"); empty when the first component is not a known folder.
+std::string folder_of(const std::string& rel) {
+  const auto slash = rel.find('/');
+  if (slash == std::string::npos) return "";
+  const std::string first = rel.substr(0, slash);
+  if (levels().count(first) || top_folders().count(first)) return first;
+  return "";
+}
+
+struct Violation {
+  std::string file, include, why;
+};
+
+// `includes` are the quoted include paths of `file` (relative to the source root).
+// An include whose first component is not a known folder ("bench_build_info.hpp",
+// a generated header next to the file) counts as the file's own folder.
+std::vector<Violation> check_includes(const std::string& file, const std::vector<std::string>& includes) {
+  std::vector<Violation> out;
+  const std::string from = folder_of(file);
+  if (!levels().count(from)) return out;  // not a layered source file
+  const int from_level = levels().at(from);
+  for (const auto& inc : includes) {
+    const std::string to = folder_of(inc);
+    if (to.empty() || to == from) continue;
+    if (top_folders().count(to)) {
+      out.push_back({file, inc, from + " includes " + to + " (tests/fuzz are above every source folder)"});
+      continue;
+    }
+    const int to_level = levels().at(to);
+    if (to_level > from_level)
+      out.push_back({file, inc, from + " (level " + std::to_string(from_level) + ") includes the higher " + to +
+                                    " (level " + std::to_string(to_level) + ")"});
+    else if (to_level == from_level)
+      out.push_back({file, inc, from + " and " + to + " are on the same level " + std::to_string(to_level)});
+  }
+  return out;
+}
+
+// The quoted includes of a C++ source text (angle-bracket includes are system/library headers).
+std::vector<std::string> quoted_includes(const std::string& text) {
+  static const std::regex re(R"(^[ \t]*#[ \t]*include[ \t]*"([^"]+)")");
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (std::regex_search(line, m, re)) out.push_back(m[1]);
+  }
+  return out;
+}
+
+std::vector<std::string> names(const std::vector<Violation>& v) {
+  std::vector<std::string> out;
+  for (const auto& x : v) out.push_back(x.file + " -> " + x.include);
+  return out;
+}
+
+// ---- the checker itself, on synthetic include lists ----
+
+TEST(LayeringRule, LowerAndOwnFolderIncludesAreAllowed) {
+  EXPECT_TRUE(check_includes("controllers/smc.cpp", {"controllers/smc.hpp", "plants/vessel.hpp", "core/math.hpp"})
+                  .empty());
+  EXPECT_TRUE(check_includes("observers/ideal.hpp", {"disturbances/disturbance.hpp"}).empty());
+  EXPECT_TRUE(check_includes("experiments/run.cpp", {"analysis/metrics.hpp", "integrators/rk4.hpp",
+                                                     "controllers/controller.hpp", "observers/observer.hpp"})
+                  .empty());
+  EXPECT_TRUE(check_includes("cli/main.cpp", {"experiments/run.hpp", "core/io.hpp"}).empty());
+  EXPECT_TRUE(check_includes("benchmarks/bench_runner.cpp", {"bench_build_info.hpp"}).empty());
+}
+
+TEST(LayeringRule, MpiCountsAsExperiments) {
+  EXPECT_EQ(folder_of("experiments/mpi/mpi_distributor.hpp"), "experiments");
+  EXPECT_TRUE(check_includes("experiments/mpi/mpi_main.cpp", {"experiments/mpi/mpi_distributor.hpp",
+                                                              "experiments/task_distributor.hpp"})
+                  .empty());
+  EXPECT_TRUE(check_includes("experiments/run.cpp", {"experiments/mpi/mpi_distributor.hpp"}).empty());
+  const auto v = check_includes("analysis/report.cpp", {"experiments/mpi/mpi_distributor.hpp"});
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].include, "experiments/mpi/mpi_distributor.hpp");
+}
+
+TEST(LayeringRule, HigherFolderIncludesAreViolations) {
+  const auto v = check_includes("core/params.cpp", {"core/params.hpp", "experiments/scenario.hpp",
+                                                    "plants/vessel.hpp", "analysis/metrics.hpp"});
+  EXPECT_EQ(names(v), (std::vector<std::string>{"core/params.cpp -> experiments/scenario.hpp",
+                                                "core/params.cpp -> plants/vessel.hpp",
+                                                "core/params.cpp -> analysis/metrics.hpp"}));
+  EXPECT_EQ(check_includes("analysis/metrics.cpp", {"experiments/closed_loop.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/run.cpp", {"cli/x.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("plants/vessel.cpp", {"controllers/controller.hpp"}).size(), 1u);
+}
+
+TEST(LayeringRule, SameLevelFoldersMayNotIncludeEachOther) {
+  EXPECT_EQ(check_includes("controllers/smc.cpp", {"observers/observer.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("observers/neso.cpp", {"controllers/controller.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("plants/vessel.hpp", {"disturbances/disturbance.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("integrators/rk4.cpp", {"references/reference.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("cli/main.cpp", {"benchmarks/bench_runner.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("benchmarks/bench_runner.cpp", {"cli/main.hpp"}).size(), 1u);
+}
+
+TEST(LayeringRule, TestsAndFuzzAreAboveEverything) {
+  EXPECT_EQ(check_includes("experiments/run.cpp", {"tests/test_util.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("cli/main.cpp", {"fuzz/entry_points.hpp"}).size(), 1u);
+  EXPECT_TRUE(check_includes("tests/x_test.cpp", {"cli/anything.hpp", "fuzz/entry_points.hpp"}).empty());
+}
+
+TEST(LayeringRule, QuotedIncludesAreParsed) {
+  const std::string text =
+      "// #include \"not/this.hpp\" in a comment line is not at the line start\n"
+      "#include <vector>\n"
+      "#include \"core/math.hpp\"\n"
+      "  #  include   \"plants/vessel.hpp\"  // trailing\n"
+      "#ifdef X\n#include \"benchmarks/bench_runner.hpp\"\n#endif\n";
+  EXPECT_EQ(quoted_includes(text),
+            (std::vector<std::string>{"core/math.hpp", "plants/vessel.hpp", "benchmarks/bench_runner.hpp"}));
+}
+
+// ---- the tree ----
+
+// Known violations that cannot be fixed here; each one must still exist (so the
+// entry is removed once it is fixed). cli/main.cpp runs `usvbench bench` through
+// benchmarks/bench_runner.hpp; cli and benchmarks are on the same level.
+// TODO(arch): remove once cli/main.cpp reaches the bench runner without
+// including benchmarks/ (cli/main.cpp is being split by another change).
+const std::set<std::string>& pending() {
+  static const std::set<std::string> p = {"cli/main.cpp -> benchmarks/bench_runner.hpp"};
+  return p;
+}
+
+std::vector<std::string> source_files() {
+  const fs::path root(USVBENCH_SOURCE_DIR);
+  std::vector<std::string> out;
+  for (const auto& [folder, level] : levels()) {
+    (void)level;
+    if (!fs::is_directory(root / folder)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
+      const auto ext = e.path().extension().string();
+      if (!e.is_regular_file() || (ext != ".hpp" && ext != ".cpp")) continue;
+      out.push_back(fs::relative(e.path(), root).generic_string());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Layering, EverySourceFolderIsScanned) {
+  const auto files = source_files();
+  std::set<std::string> folders;
+  for (const auto& f : files) folders.insert(folder_of(f));
+  for (const auto& [folder, level] : levels()) {
+    (void)level;
+    EXPECT_TRUE(folders.count(folder)) << "no .hpp/.cpp found under " << folder << "/";
+  }
+  EXPECT_TRUE(std::count(files.begin(), files.end(), "experiments/mpi/mpi_distributor.hpp"));
+}
+
+TEST(Layering, NoFileIncludesAHigherOrSameLevelFolder) {
+  const fs::path root(USVBENCH_SOURCE_DIR);
+  std::set<std::string> seen_pending;
+  for (const auto& rel : source_files()) {
+    std::ifstream in(root / rel, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    for (const auto& v : check_includes(rel, quoted_includes(ss.str()))) {
+      const std::string key = v.file + " -> " + v.include;
+      if (pending().count(key)) {
+        seen_pending.insert(key);
+        continue;
+      }
+      ADD_FAILURE() << v.file << " includes \"" << v.include << "\": " << v.why;
+    }
+  }
+  for (const auto& p : pending())
+    EXPECT_TRUE(seen_pending.count(p)) << "fixed: remove \"" << p << "\" from pending() in tests/layering_test.cpp";
+}
+
+}  // namespace
