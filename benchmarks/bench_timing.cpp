@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/report.hpp"
 #include "benchmarks/bench_runner.hpp"
 
 namespace usv::bench {
