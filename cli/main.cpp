@@ -304,7 +304,7 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
       std::printf("\n  best: %s\n  report in %s/report.md\n", gains.c_str(), topt.out.c_str());
       if (!r.complete) {
         std::fprintf(stderr, "tune: stopped before the end of the budget; best-so-far written; finish with --resume\n");
-        return kExitIncomplete;
+        return r.interrupted ? 130 : kExitIncomplete;
       }
       return kExitOk;
     }

@@ -10,7 +10,7 @@ namespace usv {
 inline double sign(double x) { return (x > 0) - (x < 0); }
 
 // sig^a(x) = sign(x)|x|^a. std::pow of a negative base with a fractional
-// exponent is NaN, hence the explicit sign (SPEC notation).
+// exponent is NaN, hence the explicit sign (docs/mathematics.md, notation).
 inline double sig(double x, double a) {
   if (x == 0.0) return 0.0;
   const double m = std::pow(std::fabs(x), a);

@@ -151,6 +151,14 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
 }
 
 MonteCarloResult merge_shards(const std::vector<std::string>& dirs, const std::string& out, bool figures) {
+  // The output must be a folder of its own, and every shard is given once.
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    std::error_code ec;
+    if (fs::exists(out) && fs::equivalent(out, dirs[i], ec))
+      throw InputError("merge: --out " + out + " is one of the shard folders; choose a new folder");
+    for (std::size_t j = 0; j < i; ++j)
+      if (fs::equivalent(dirs[i], dirs[j], ec)) throw InputError("merge: shard folder " + dirs[i] + " is given twice");
+  }
   const MergedJournal m = read_shards(dirs);
   write_merged_journal(out, m);
   MonteCarloResult res;

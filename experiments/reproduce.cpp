@@ -14,6 +14,7 @@
 #include "analysis/claims.hpp"
 #include "analysis/report.hpp"
 #include "core/process.hpp"
+#include "experiments/bench_claim.hpp"
 #include "experiments/claim_robustness.hpp"
 #include "experiments/output_dir.hpp"
 #include "experiments/progress.hpp"
@@ -234,6 +235,11 @@ int reproduce(const ReproduceOptions& opt) {
     for (std::size_t k = 0; k < variants.size(); ++k)
       if (!verr[k].empty()) throw std::runtime_error(run_dir(plan[variants[k].plan_index]) + " (robustness): " + verr[k]);
     assess_robustness(claims, plan, by_key, variants, vm);
+  }
+  {  // C10, the computational claim: timed control updates (experiments/bench_claim.hpp)
+    ControlCostOptions co;
+    if (opt.t_final) co.t_final = *opt.t_final;
+    claims.push_back(evaluate_binn_cost_claim(co));
   }
   write_file_atomic(opt.out + "/summary.csv", summary_csv(plan, typed));
   write_file_atomic(opt.out + "/summary.json", summary.dump(2) + "\n");

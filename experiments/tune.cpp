@@ -5,6 +5,8 @@
 // (tune_draws.cpp). Under usvbench-mpi every rank runs this same loop with the
 // same seed and data, so every rank asks for the same candidates; only the
 // writer process writes the journal and the outputs and prints progress.
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -94,8 +96,10 @@ TuneResult tune(const TuneSpec& s, const TuneOptions& opt) {
   std::optional<SigintGuard> sigint;
   if (dist.processes() == 1) sigint.emplace();
 
+  // A carriage-return line: on a terminal only (a log file or pipe gets the final summary alone).
+  const bool live = opt.progress && writer && ::isatty(2);
   auto progress = [&] {
-    if (!opt.progress || !writer) return;
+    if (!live) return;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const long done = static_cast<long>(rows.size());
     const double rate = el > 0 ? done / el : 0.0;
@@ -179,12 +183,14 @@ TuneResult tune(const TuneSpec& s, const TuneOptions& opt) {
     for (const auto& sr : r.stage_results) run.stage_results.push_back(sr);
     stopped = r.stopped;
   }
-  if (opt.progress && writer) std::fputc('\n', stderr);
+  if (live) std::fputc('\n', stderr);
   if (replay < journal.rows.size())
     throw std::runtime_error("--resume: the optimiser ended before replaying the whole journal; remove " + journal_path);
 
   run.best_index = best_index;
-  run.complete = !stopped;
+  // A SIGINT during the last evaluation ends the optimiser like a converged run: still not complete.
+  run.interrupted = g_interrupted != 0;
+  run.complete = !stopped && !run.interrupted;
   return finish_tune(s, opt, run, t0);
 }
 

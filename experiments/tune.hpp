@@ -96,6 +96,7 @@ struct TuneResult {
   std::optional<double> test_start, test_best;
   long evaluations = 0, replayed = 0;
   bool complete = true;             // false: stopped early (SIGINT or stop_after); finish with resume
+  bool interrupted = false;         // stopped by SIGINT (the CLI exits 130 after writing best-so-far)
   double wall_seconds = 0;
 };
 

@@ -75,6 +75,7 @@ struct TuneRun {  // what the loop hands to the outputs
   long best_index = 0;
   long replayed = 0;
   bool complete = true;
+  bool interrupted = false;
   std::vector<std::string> stage_results;
   std::vector<Normaliser> norms;
   std::string fingerprint, header;

@@ -1,5 +1,5 @@
 // Pieces shared by the extended state observers "neso" (eq. 16-19) and "leso"
-// (SPEC section 7): both estimate z1^ = eta, z2^ = eta', z3^ = d in the earth
+// (docs/mathematics.md section 7): both estimate z1^ = eta, z2^ = eta', z3^ = d in the earth
 // frame, eta'' = F1 + F2 tau + d, F2 = J M^-1, d = J M^-1 tau_d, and differ only
 // in the correction terms (fal vs. identity). Header-only and allocation-free:
 // the functions sit in evaluate() / add_input(), the hot path.
@@ -17,7 +17,7 @@ namespace usv::eso {
 constexpr int kStateSize = 9;
 
 // z1^(0) = eta(0), z2^(0) = J(psi0) nu(0) (or 0 with `zero_velocity`), z3^(0) = 0
-// (SPEC section 4; the paper is silent).
+// (docs/mathematics.md section 4; the paper is silent).
 inline void init_state(const VesselState& x0, bool zero_velocity, double* xo) {
   const double c = std::cos(x0.eta[2]), s = std::sin(x0.eta[2]);
   for (int i = 0; i < 3; ++i) xo[i] = x0.eta[i];
@@ -44,7 +44,7 @@ inline void f1_hat(const VesselParams& m, const VesselState& x, double c, double
   F1[2] = b2;
 }
 
-// tau_d^ and tau_d^' from z3^ and z3^' (SPEC section 4):
+// tau_d^ and tau_d^' from z3^ and z3^' (docs/mathematics.md section 4):
 //  corrected: tau_d^ = M J^T z3^ (inverts d = J M^-1 tau_d), tau_d^' = M (J'^T z3^ + J^T z3^'),
 //             J'^T = -r J^T S;
 //  paper:     tau_d^ = J^T M z3^ (the paper's J^-1 M d^), differentiated likewise.

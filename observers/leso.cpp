@@ -1,4 +1,4 @@
-// Equations: see observers/leso.hpp (SPEC section 7).
+// Equations: see observers/leso.hpp (docs/mathematics.md section 7).
 #include "observers/leso.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Linear extended state observer "leso" (SPEC section 7): the NESO of
+// Linear extended state observer "leso" (docs/mathematics.md section 7): the NESO of
 // eq. 16-19 with fal replaced by the identity and the gains set by bandwidth
 // parameterisation (Gao's LESO). Per axis i, e1 = eta - z1^,
 //   z1^' = z2^ + gamma1 e1

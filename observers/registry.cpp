@@ -20,11 +20,11 @@ const ObserverRegistry& observer_registry() {
           [](const json& j, const std::string& path, const ObserverContext& ctx) {
             return std::make_unique<Neso>(read_params<NesoParams>(j, path), ctx.nominal);
           });
-    r.add("leso", "linear extended state observer, bandwidth omega0 (SPEC section 7)",
+    r.add("leso", "linear extended state observer, bandwidth omega0 (docs/mathematics.md section 7)",
           [](const json& j, const std::string& path, const ObserverContext& ctx) {
             return std::make_unique<Leso>(read_params<LesoParams>(j, path), ctx.nominal);
           });
-    r.add("ndob", "nonlinear disturbance observer in the body frame, gain K; tau_d^' = 0 (SPEC section 7)",
+    r.add("ndob", "nonlinear disturbance observer in the body frame, gain K; tau_d^' = 0 (docs/mathematics.md section 7)",
           [](const json& j, const std::string& path, const ObserverContext& ctx) {
             return std::make_unique<Ndob>(read_params<NdobParams>(j, path), ctx.nominal);
           });

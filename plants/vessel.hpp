@@ -1,5 +1,5 @@
 // 3-DOF underactuated surface vessel, eq. 1-3, with the BAY CLASS patrol vessel
-// of Table 1 as default (SPEC section 1).
+// of Table 1 as default (docs/mathematics.md section 1).
 #pragma once
 
 #include <cmath>
@@ -66,7 +66,7 @@ class Vessel {
   explicit Vessel(const VesselParams& p) : p_(p) {}
   const VesselParams& params() const { return p_; }
 
-  // The plant clips the commanded input to the actuator limits (SPEC section 1).
+  // The plant clips the commanded input to the actuator limits (docs/mathematics.md section 1).
   Vec3 apply_limits(const Vec3& tau_cmd) const {
     Vec3 tau = tau_cmd;
     tau[1] = 0.0;  // no sway actuator

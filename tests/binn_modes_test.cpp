@@ -1,4 +1,4 @@
-// The derivative options of binn_ntsm (SPEC section 3): the paper-literal BINN
+// The derivative options of binn_ntsm (docs/mathematics.md section 3): the paper-literal BINN
 // substitution alpha_u' := Xu', omega' := Xv' (eq. 30, 39, 42), the command
 // filter converging to the exact derivatives as T_f -> 0, and the BINN start.
 #include <gtest/gtest.h>

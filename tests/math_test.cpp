@@ -173,7 +173,7 @@ TEST(ShuntingNeuron, SteadyStateFormulaMatchesLongIntegration) {
     const double ss = shunting_steady_state(c.A, c.B, c.D, c.in);
     EXPECT_NEAR(x[0], ss, 1e-12 * std::max(1.0, std::fabs(ss))) << "A=" << c.A << " in=" << c.in;
     EXPECT_NEAR(shunting_rate(c.A, c.B, c.D, ss, c.in), 0.0, 1e-12 * rate);
-    // The paper's point (SPEC section 3): X_ss = B in / (A + in) is not in.
+    // The paper's point (docs/mathematics.md section 3): X_ss = B in / (A + in) is not in.
     if (c.in > 0) {
       EXPECT_DOUBLE_EQ(ss, c.B * c.in / (c.A + c.in));
     }

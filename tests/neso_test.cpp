@@ -1,5 +1,5 @@
 // observers/: the NESO of section 4 recovers the paper's disturbance on the
-// closed loop, its initial state follows SPEC, its tau_d^ rate is the derivative
+// closed loop, its initial state follows docs/mathematics.md section 4, its tau_d^ rate is the derivative
 // along the flow, and the ideal observer returns the truth (pointwise identities
 // of the tau_d^ forms and the model term: neso_identities_test.cpp).
 #include <gtest/gtest.h>
@@ -160,7 +160,7 @@ TEST(Neso, PaperAndCorrectedRunsGiveDifferentEstimatesOnTheClosedLoop) {
 }
 
 TEST(Neso, TauDHatRateMatchesFiniteDifferenceAlongTheFlow) {
-  // tau_d^' = M (J'^T z3^ + J^T z3^') in closed form (SPEC section 4): check by
+  // tau_d^' = M (J'^T z3^ + J^T z3^') in closed form (docs/mathematics.md section 4): check by
   // central differences of tau_d^ along the closed-loop flow, both forms.
   for (const char* form : {"corrected", "paper"}) {
     const Scenario sc = build_scenario(test::with(test::paper_scenario("paper_circle"),

@@ -50,7 +50,8 @@ TEST(Reproduce, ShortHorizonWritesRunsSummaryClaimsFiguresAndReports) {
   const std::string summary = slurp(dir + "/summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 29);
   const json claims = load_json_file(dir + "/claims.json");
-  ASSERT_EQ(claims.size(), 9u);
+  ASSERT_EQ(claims.size(), 10u);  // C1-C9 from the runs, C10 from timed control updates
+  EXPECT_EQ(claims[9]["id"], "C10");
   for (const auto& c : claims) EXPECT_FALSE(c["numbers"].get<std::string>().empty()) << c["id"];
   // C1's verdict from the written runs, by its definition: binn_ntsm settles (into the band)
   // strictly earlier than smc; a run that never settles or diverged counts as never.

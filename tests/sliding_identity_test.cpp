@@ -1,4 +1,4 @@
-// SPEC section 5: with exact derivatives and the ideal observer the closed loop
+// docs/mathematics.md section 5: with exact derivatives and the ideal observer the closed loop
 // obeys s1' = -beta1 (p1/q1) |ue|^(p1/q1-1) lambda1 sat(s1) / m11 and
 // s2' = -beta2 (p2/q2) |ve'|^(p2/q2-1) b lambda2 sat(s2) / (m22 m33).
 // Checked by central finite differences along the flow at random states: the

@@ -1,5 +1,5 @@
 // plants/vessel.hpp: eq. 3 component by component, passivity of the unforced
-// plant, the actuator limits of SPEC section 1 and the model_error section.
+// plant, the actuator limits of docs/mathematics.md section 1 and the model_error section.
 #include <gtest/gtest.h>
 
 #include <cmath>
