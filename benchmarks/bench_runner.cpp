@@ -1,8 +1,6 @@
 #include "benchmarks/bench_runner.hpp"
 
 #include <benchmark/benchmark.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -15,12 +13,12 @@
 #include <sstream>
 
 #include "analysis/report.hpp"
+#include "core/process.hpp"
 #include "bench_build_info.hpp"
 #include "experiments/bench_claim.hpp"
 #include "experiments/output_dir.hpp"
 #include "experiments/scenario.hpp"
 
-extern char** environ;
 
 namespace usv::bench {
 
@@ -62,19 +60,6 @@ std::map<std::string, std::string> build_context() {
 std::string sanitize_benchmark_json(const std::string& text) {
   static const std::regex bad(R"((:\s*)-?(NaN|nan|Infinity|inf)\b)");
   return std::regex_replace(text, bad, "$1null");
-}
-
-int spawn_and_wait(const std::vector<std::string>& args) {
-  if (args.empty()) return -1;
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 int run_bench(const BenchOptions& opt) {
@@ -142,12 +127,18 @@ int run_bench(const BenchOptions& opt) {
 
   if (opt.figures) {
     const std::string script = std::string(USVBENCH_SOURCE_DIR) + "/analysis/plot_timing.py";
-    const int rc = spawn_and_wait({USVBENCH_PYTHON, script, opt.out});
-    if (rc != 0)
+    std::string why;
+    try {
+      const ProgramExit e = run_program({USVBENCH_PYTHON, script, opt.out});  // argument vector, no shell
+      if (!e.ok()) why = e.describe();
+    } catch (const std::exception& ex) {
+      why = ex.what();
+    }
+    if (!why.empty())
       std::fprintf(stderr,
-                   "usvbench bench: warning: %s %s failed (exit %d); no figures/timing.png "
+                   "usvbench bench: warning: %s %s failed (%s); no figures/timing.png "
                    "(python3-matplotlib installed? see scripts/bootstrap.sh)\n",
-                   USVBENCH_PYTHON, script.c_str(), rc);
+                   USVBENCH_PYTHON, script.c_str(), why.c_str());
   }
   std::printf("bench: %zu benchmarks; bench.json, timing.csv, timing.md%s in %s\n", n,
               opt.figures ? ", figures/timing.png" : "", opt.out.c_str());
