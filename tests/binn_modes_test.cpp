@@ -68,6 +68,8 @@ TEST(BinnModes, CommandFilterConvergesToExactDerivativesAsTfShrinks) {
     EXPECT_LT(err, prev) << "T_f = " << tf;
     prev = err;
   }
+  // The ground is the monotone convergence to the exact run as T_f shrinks
+  // (the limit T_f -> 0 is the exact derivative); this absolute bound is a regression value.
   EXPECT_LT(prev, 0.5);  // metres, at T_f = 0.025 s
 }
 

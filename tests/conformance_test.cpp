@@ -102,8 +102,12 @@ TEST_P(Conformance, FiniteControlOnTheReferenceAndAtRandomStates) {
       StateVec dx(x.size());
       Sample smp;
       loop.derivative(t, x, dx, &smp);
+      // Ground: eq. 11 at zero position error, written out above (alpha = J(psi)^T [xd', yd']);
+      // a controller whose virtual law differs there (another rotation, a gain
+      // multiplying the reference velocity, a different guidance section) fails.
       EXPECT_NEAR(smp.diag.ue, 0.0, 1e-12) << where;
       EXPECT_NEAR(smp.diag.ve, 0.0, 1e-12) << where;
+      EXPECT_NEAR(smp.diag.alpha_u, c * ref.xd1 + s * ref.yd1, 1e-12 * (1 + std::fabs(ref.xd1) + std::fabs(ref.yd1)));
     }
   }
   auto gen = test::rng(2024);
@@ -170,6 +174,9 @@ TEST_P(Conformance, TracksPaperStraightWithDefaultsWithoutDiverging) {
   // e_p(0) = 53.9 m; every plug-in's documented defaults must bring it down to
   // under 10 % by t = 100 s. The steady-state bound (RMS over 75-100 s) admits
   // the slowest default, ntsm with the paper's gains (11.2 m, final 2.4 m).
+  // No independent value exists for a nonlinear closed loop under disturbance:
+  // these are acceptance bounds (a tenth of the initial error), not regression
+  // values; the exact properties are tested by the finite-difference identities.
   EXPECT_LT(r.metrics[Metric::final_ep], 5.0);
   EXPECT_LT(r.metrics[Metric::rms_ep_steady], 15.0);
 }

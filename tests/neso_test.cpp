@@ -60,6 +60,11 @@ TEST(Neso, RecoversPaperStraightDisturbanceWithPrintedGainsToMeasuredAccuracy) {
   // the yaw channel is a linear ESO with gains (10, 318, 80), whose gain at the
   // 0.5 rad/s disturbance component is 0.45 with a 64 degree lag, so most of
   // tau_dr is not recovered. The paper does not quantify its estimation error.
+  // These bounds are the measured values above plus about 5 %: a regression check
+  // only (no analytic estimation error exists for the NESO inside this nonlinear
+  // closed loop). The independent grounds of the observer are the constant-
+  // disturbance recovery and the bandwidth scaling (observer_estimation_test.cpp,
+  // below), and the finite-difference check of tau_d^'.
   Vec3 err, truth;
   const Vec3 ratio = rms_error_ratio(test::paper_scenario("paper_straight"), &err, &truth);
   EXPECT_LT(err[0], 470.0);

@@ -70,6 +70,8 @@ std::vector<double> check_first_order(const json& j, const std::string& label) {
 
 TEST(SampledData, PaperScenarioConvergesAtFirstOrderInThePeriod) {
   const auto ep = check_first_order(test::paper_scenario("paper_straight"), "binn_ntsm + neso");
+  // The ground is the first-order ratio checked in check_first_order (the error
+  // halves with T); this absolute bound at T = 5 ms is a regression value only.
   EXPECT_LT(ep.back(), 0.1);  // 5 ms: under 10 cm from the continuous-time run
 }
 
