@@ -42,7 +42,15 @@ ProgramExit run_program(const std::vector<std::string>& argv) {
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = ::posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, args.data(), environ);
+  // The child gets a process group of its own, so a Ctrl-C at the terminal reaches
+  // usvbench alone (which stops after the child and keeps the results), not the
+  // plotting script (no Python traceback, no half-drawn figure left to explain).
+  posix_spawnattr_t attr;
+  ::posix_spawnattr_init(&attr);
+  ::posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  ::posix_spawnattr_setpgroup(&attr, 0);
+  const int rc = ::posix_spawn(&pid, argv[0].c_str(), nullptr, &attr, args.data(), environ);
+  ::posix_spawnattr_destroy(&attr);
   if (rc != 0)
     throw std::runtime_error("cannot start `" + quote_argv(argv) + "`: " + std::strerror(rc));
   int status = 0;

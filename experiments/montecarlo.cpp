@@ -151,7 +151,11 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
 }
 
 MonteCarloResult merge_shards(const std::vector<std::string>& dirs, const std::string& out, bool figures) {
-  // The output must be a folder of its own, and every shard is given once.
+  // The output must be a folder of its own (new, empty, or an earlier merge of the
+  // same sweep), and every shard is given once.
+  if (fs::exists(out + "/sweep.json") && !dirs.empty() &&
+      load_json_file(out + "/sweep.json") != load_json_file(dirs[0] + "/sweep.json"))
+    throw InputError("merge: --out " + out + " holds another sweep; choose a new folder");
   for (std::size_t i = 0; i < dirs.size(); ++i) {
     std::error_code ec;
     if (fs::exists(out) && fs::equivalent(out, dirs[i], ec))
