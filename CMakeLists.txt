@@ -62,7 +62,10 @@ target_compile_definitions(usvbench_core PUBLIC
   USVBENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   USVBENCH_PYTHON="/usr/bin/python3")
 
-add_executable(usvbench cli/main.cpp)
+# The command line: cli/main.cpp (main, dispatch, exit codes) and one cli/commands_*.cpp
+# per group of subcommands; usvbench and usvbench-mpi both compile all of them.
+file(GLOB USV_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(usvbench ${USV_CLI_SOURCES})
 target_link_libraries(usvbench PRIVATE usvbench_core CLI11::CLI11)
 target_compile_options(usvbench PRIVATE ${USV_WARNINGS})
 if(USVBENCH_BUILD_BENCHMARKS)
@@ -82,7 +85,7 @@ if(MPI_CXX_FOUND)
   add_library(usvbench_mpi STATIC experiments/mpi/mpi_distributor.cpp)
   target_link_libraries(usvbench_mpi PUBLIC usvbench_core MPI::MPI_CXX)
   target_compile_options(usvbench_mpi PRIVATE ${USV_WARNINGS})
-  add_executable(usvbench-mpi cli/main.cpp experiments/mpi/mpi_main.cpp)
+  add_executable(usvbench-mpi ${USV_CLI_SOURCES} experiments/mpi/mpi_main.cpp)
   target_compile_definitions(usvbench-mpi PRIVATE USVBENCH_CLI_MAIN=run_cli)
   target_link_libraries(usvbench-mpi PRIVATE usvbench_mpi CLI11::CLI11)
   target_compile_options(usvbench-mpi PRIVATE ${USV_WARNINGS})

@@ -1,5 +1,5 @@
 # The benchmark family lives in one library shared by usvbench_benchmarks and
-# `usvbench bench` (cli/main.cpp).
+# `usvbench bench` (cli/commands_bench.cpp).
 
 # Build facts for the benchmark context, fixed at configure time.
 set(USV_GIT_COMMIT "unknown")

@@ -1,4 +1,4 @@
-// cli/main.cpp hardening, end to end on the real usvbench binary: hostile inputs,
+// The command line (cli/) hardening, end to end on the real usvbench binary: hostile inputs,
 // concurrent writers on one folder, signals, disk full, stale temporaries and the
 // progress bar. Bad inputs and good runs: cli_test.cpp.
 #include <gtest/gtest.h>

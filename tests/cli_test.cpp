@@ -1,4 +1,4 @@
-// cli/main.cpp, end to end: runs the real usvbench binary. Every bad input gets
+// The command line (cli/), end to end: runs the real usvbench binary. Every bad input gets
 // a message naming the problem, exit code 2, and leaves the output folder
 // without a single file; a diverging run exits 3 with its results; a good run
 // exits 0 and its scenario.json reproduces trajectory.csv byte for byte.

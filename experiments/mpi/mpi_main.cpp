@@ -1,4 +1,4 @@
-// main() of usvbench-mpi: the usvbench command line (cli/main.cpp, compiled
+// main() of usvbench-mpi: the usvbench command line (cli/*.cpp, cli/main.cpp compiled
 // with its entry point renamed run_cli) inside an MPI job.
 //  * montecarlo and tune spread their tasks over the ranks (MpiDistributor);
 //    rank 0 alone writes files and prints; the other ranks' stdout and stderr

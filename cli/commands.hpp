@@ -1,0 +1,54 @@
+// The usvbench subcommands (cli/main.cpp registers them and maps errors to exit codes).
+// Each setup_*(app, ...) adds one subcommand with its options to `app` and returns
+// the Command that holds the option values; after app.parse(), main() calls run()
+// on the one command whose subcommand was parsed. Registration order is the order
+// of `usvbench --help`.
+//   commands_run.cpp    list, simulate, defaults, reproduce
+//   commands_sweep.cpp  montecarlo, merge
+//   commands_tune.cpp   tune, compare
+//   commands_bench.cpp  bench
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace usv::cli {
+
+// Exit codes (README.md): 0 success, 1 other failure, 2 bad input or usage, 3 a run
+// diverged, 4 sweep incomplete (--stop-after; finish with --resume), 5 output
+// folder busy (another usvbench writes there), 6 I/O error (disk full, ...),
+// 130 / 143 interrupted by SIGINT / SIGTERM (temporaries removed).
+inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitDiverged = 3, kExitIncomplete = 4,
+                     kExitBusy = 5, kExitIo = 6;
+
+// The help of the --progress option that simulate, reproduce and montecarlo share.
+inline constexpr const char* kProgressHelp =
+    "auto (bar on a terminal, else a status line every 30 s), always (bar) or never";
+
+// One subcommand: its CLI11 node and the values its options are bound to.
+class Command {
+ public:
+  virtual ~Command() = default;
+  bool parsed() const { return sub != nullptr && sub->parsed(); }
+  // Runs the parsed subcommand; returns the exit code or throws (main() maps the exception).
+  virtual int run() = 0;
+
+  CLI::App* sub = nullptr;
+};
+using CommandPtr = std::unique_ptr<Command>;
+
+// `progress` is the one value every --progress option writes to (main() applies it
+// before run()).
+CommandPtr setup_list(CLI::App& app);
+CommandPtr setup_simulate(CLI::App& app, std::string& progress);
+CommandPtr setup_defaults(CLI::App& app);
+CommandPtr setup_reproduce(CLI::App& app, std::string& progress);
+CommandPtr setup_montecarlo(CLI::App& app, std::string& progress);
+CommandPtr setup_merge(CLI::App& app);
+CommandPtr setup_tune(CLI::App& app);
+CommandPtr setup_bench(CLI::App& app);
+CommandPtr setup_compare(CLI::App& app);
+
+}  // namespace usv::cli
