@@ -164,6 +164,17 @@ void write_report(const std::string& dir, const std::vector<ReproductionRun>& pl
               "zero yaw rate (the other reading of the printed initial condition). Configurations: controller with "
               "NESO unless named `binn_ntsm-<observer>`; `binn_ntsm-paper_literal` uses every paper-literal option "
               "(eq. 38 cross gains, eq. 42 coefficient beta2 q2/p2, tau_d^ = J^-1 M d^).");
+  {  // One virtual law per scenario: say so, and name any configuration that overrides it.
+    std::string over;
+    for (const auto& run : plan) {
+      const Scenario sc = build_scenario(run.spec);
+      for (const auto& k : sc.controller->guidance_overrides())
+        over += (over.empty() ? "" : ", ") + run.scenario + "/" + run.config + " (" + k + ")";
+    }
+    r.paragraph(over.empty() ? "Every configuration follows its scenario's virtual law (the `guidance` section: k1, k2, "
+                               "D, eq. 38 form); no controller overrides it, so each comparison isolates the sliding design."
+                             : "Configurations that override their scenario's virtual law: " + over + ".");
+  }
   if (!figures.empty()) {
     r.heading("Figures (redrawn from our runs)");
     for (const auto& f : figures) r.image("figures/" + f, f);

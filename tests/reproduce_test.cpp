@@ -82,6 +82,8 @@ TEST(Reproduce, ShortHorizonWritesRunsSummaryClaimsFiguresAndReports) {
   EXPECT_GE(pngs, 7);
   const std::string md = slurp(dir + "/report.md"), html = slurp(dir + "/report.html");
   EXPECT_NE(md.find("| C1 |"), std::string::npos);
+  // The plan overrides no virtual law, and the report says so.
+  EXPECT_NE(md.find("no controller overrides it"), std::string::npos);
   EXPECT_NE(md.find("figures/fig3_straight_tracking.png"), std::string::npos);
   EXPECT_NE(html.find("<table>"), std::string::npos);
   EXPECT_NE(html.find("<img src=\"figures/fig6_circle_tracking.png\""), std::string::npos);
