@@ -1,5 +1,7 @@
 #include "experiments/output_lock.hpp"
 
+#include "core/params.hpp"
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -35,6 +37,7 @@ OutputFolderBusy::OutputFolderBusy(const std::string& dir, long pid)
       pid_(pid) {}
 
 OutputLock::OutputLock(const std::string& dir) : dir_(dir), path_((fs::path(dir) / kLockFileName).string()) {
+  if (dir_.empty()) throw InputError("--out: the output folder must not be empty");
   std::error_code ec;
   created_dir_ = !fs::exists(dir_, ec);
   fs::create_directories(dir_, ec);

@@ -91,6 +91,10 @@ TEST(CheckedWrites, StaleTemporariesOfDeadProcessesAreRemoved) {
 
 // --- d) output lock -----------------------------------------------------------------------
 
+TEST(OutputLockTest, AnEmptyOutputFolderNameIsBadInput) {
+  EXPECT_THROW(OutputLock(""), InputError);
+}
+
 TEST(OutputLockTest, SecondWriterIsRefusedNamingFolderAndPid) {
   const fs::path d = fresh("lock");
   {
