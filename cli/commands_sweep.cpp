@@ -57,6 +57,11 @@ class MonteCarloCommand : public Command {
  private:
   int replay() const {
     if (replay_index < 0) throw usv::InputError("--replay needs --run i");
+    // The replayed sweep is the one stored in the folder: options that would
+    // change it are refused rather than silently ignored.
+    if (!sweep_file.empty() || !seed.empty() || !runs.empty() || !shard.empty() || keep >= 0 || opt.resume)
+      throw usv::InputError("--replay: the sweep, its seed and runs come from " + replay_dir +
+                            "/sweep.json; do not give a sweep file, --seed, --runs, --shard, --keep or --resume");
     const usv::OutputLock lock(replay_dir);
     usv::replay_run(replay_dir, replay_index, replay_config);
     usv::throw_if_interrupted();

@@ -174,6 +174,10 @@ TEST_F(CliTest, SeedsShardsRunsAndThreadsAreCheckedParses) {
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   const json stored = json::parse(read_text(fs::path(mc) / "sweep.json"));
   EXPECT_EQ(stored["seed"].get<std::uint64_t>(), 18446744073709551615ULL);
+  // --replay takes the sweep from the folder: a sweep file or --seed beside it is refused.
+  const CliResult rp = run({"montecarlo", sw, "--replay", mc, "--run", "0", "--seed", "3"});
+  EXPECT_EQ(rp.exit_code, 2) << rp.err;
+  EXPECT_NE(rp.err.find("--replay: the sweep"), std::string::npos) << rp.err;
 }
 
 TEST_F(CliTest, SecondWriterOnTheSameFolderExits5AndTheFirstFinishesIntact) {
