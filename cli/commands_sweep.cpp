@@ -49,8 +49,9 @@ class MonteCarloCommand : public Command {
                    r.tasks_total);
       return kExitIncomplete;
     }
-    std::printf("montecarlo: %ld tasks (%ld run now, %.2f runs/s, %.1f s), %ld diverged; report in %s/report.md\n",
-                r.tasks_total, r.tasks_run, rate, r.wall_seconds, r.diverged, opt.out.c_str());
+    std::printf("montecarlo: %ld tasks (%ld run now, %.2f runs/s, %.1f s), %ld diverged, %ld invalid draws; report in "
+                "%s/report.md\n",
+                r.tasks_total, r.tasks_run, rate, r.wall_seconds, r.diverged, r.invalid, opt.out.c_str());
     return kExitOk;
   }
 
@@ -93,7 +94,8 @@ class MergeCommand : public Command {
     const usv::OutputLock lock(out);
     const auto r = usv::merge_shards(dirs, out, !no_figures);
     usv::throw_if_interrupted();
-    std::printf("merge: %ld rows into %s (%ld diverged)\n", r.tasks_done, out.c_str(), r.diverged);
+    std::printf("merge: %ld rows into %s (%ld diverged, %ld invalid draws)\n", r.tasks_done, out.c_str(), r.diverged,
+                r.invalid);
     return kExitOk;
   }
 };

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include "analysis/sweep_report.hpp"
 #include "analysis/sweep_summary.hpp"
@@ -57,7 +58,9 @@ std::vector<std::string> draw_figures(const std::string& dir) {
 }
 
 // Writes runs.csv (sorted rows), summary, paired comparisons, figures and report; returns the diverged count.
-long finalize(const std::string& dir, const Sweep& s, const std::vector<JournalRow>& rows, bool figures) {
+// Writes runs.csv, the summaries, figures and report; returns (diverged, invalid) over all configurations.
+std::pair<long, long> finalize(const std::string& dir, const Sweep& s, const std::vector<JournalRow>& rows,
+                               bool figures) {
   write_file_atomic(dir + "/runs.csv", journal_text(s, rows));
   std::vector<const RunRecord*> records;
   records.reserve(rows.size());
@@ -73,7 +76,9 @@ long finalize(const std::string& dir, const Sweep& s, const std::vector<JournalR
   const Report rep = sweep_report(s.runs, s.seed, sum, figs);
   write_file_atomic(dir + "/report.md", rep.markdown());
   write_file_atomic(dir + "/report.html", rep.html());
-  return sum.diverged;
+  long invalid = 0;
+  for (const auto& c : sum.per_config) invalid += c.invalid;
+  return {sum.diverged, invalid};
 }
 
 }  // namespace
@@ -143,7 +148,7 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
     res.tasks_done = static_cast<long>(done.size()) + limit;
     res.finalized = res.tasks_done == total;
   } else if (res.tasks_done == total) {
-    res.diverged = finalize(opt.out, s, rows, opt.figures);
+    std::tie(res.diverged, res.invalid) = finalize(opt.out, s, rows, opt.figures);
     res.finalized = true;
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -168,7 +173,7 @@ MonteCarloResult merge_shards(const std::vector<std::string>& dirs, const std::s
   MonteCarloResult res;
   res.tasks_total = m.sweep.runs * static_cast<long>(m.sweep.configs.size());
   res.tasks_done = static_cast<long>(m.rows.size());
-  res.diverged = finalize(out, m.sweep, m.rows, figures);
+  std::tie(res.diverged, res.invalid) = finalize(out, m.sweep, m.rows, figures);
   res.finalized = true;
   return res;
 }

@@ -33,6 +33,7 @@ struct MonteCarloResult {
   long tasks_done = 0;     // rows in the journal now
   long tasks_run = 0;      // run by this call
   long diverged = 0;
+  long invalid = 0;        // draws that gave a non-physical scenario (rows with status invalid)
   bool finalized = false;  // runs.csv etc. written
   double wall_seconds = 0;
 };
