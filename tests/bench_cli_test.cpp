@@ -16,12 +16,7 @@ namespace usv {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using test::quote;
 
 class BenchCliTest : public ::testing::Test {
  protected:

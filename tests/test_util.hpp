@@ -5,6 +5,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "experiments/scenario.hpp"
 
@@ -37,6 +38,37 @@ void scatter_vessel_state(Vec& x, const RefPoint& ref, Gen& gen) {
   x[3] = 8 + 6 * U(gen);
   x[4] = 1.5 * U(gen);
   x[5] = 0.2 * U(gen);
+}
+
+// For tests that start the binary through /bin/sh with paths the test chose:
+// s in single quotes for the shell.
+inline std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+inline std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> l;
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line)) l.push_back(line);
+  return l;
+}
+
+inline std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  std::string x;
+  while (std::getline(ss, x, ',')) f.push_back(x);
+  return f;
+}
+
+// A CSV (history.csv) without its last column (wall_seconds, the one that varies between runs).
+inline std::string without_wall(const std::string& csv) {
+  std::string out;
+  for (const auto& l : lines(csv)) out += l.substr(0, l.rfind(',')) + "\n";
+  return out;
 }
 
 // Fixed seeds only: tests are reproducible.

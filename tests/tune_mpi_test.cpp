@@ -23,20 +23,8 @@ namespace usv {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// history.csv without its last (wall_seconds) column.
-std::string without_wall(const std::string& csv) {
-  std::string out, line;
-  std::stringstream ss(csv);
-  while (std::getline(ss, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
+using test::quote;
+using test::without_wall;
 
 class TuneMpiTest : public ::testing::Test {
  protected:

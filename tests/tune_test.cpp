@@ -24,40 +24,15 @@ namespace usv {
 namespace {
 
 namespace fs = std::filesystem;
+using test::quote;
+using test::lines;
+using test::fields;
+using test::without_wall;
 
 struct Cli {
   int exit_code = -1;
   std::string out, err;
 };
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> l;
-  std::stringstream ss(text);
-  std::string line;
-  while (std::getline(ss, line)) l.push_back(line);
-  return l;
-}
-
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream ss(line);
-  std::string x;
-  while (std::getline(ss, x, ',')) f.push_back(x);
-  return f;
-}
-
-// history.csv without its last (wall_seconds) column.
-std::string without_wall(const std::string& csv) {
-  std::string out;
-  for (const auto& l : lines(csv)) out += l.substr(0, l.rfind(',')) + "\n";
-  return out;
-}
 
 class TuneTest : public ::testing::Test {
  protected:
