@@ -8,9 +8,7 @@ import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -20,10 +18,7 @@ def read_csv(path):
 
 
 def save(fig, fig_dir, name):
-    tmp = os.path.join(fig_dir, "." + name + ".tmp.png")
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, os.path.join(fig_dir, name))
-    plt.close(fig)
+    save_figure(fig, fig_dir, name, dpi=120)
 
 
 def main(out, names):

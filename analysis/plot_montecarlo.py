@@ -13,9 +13,7 @@ import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -91,8 +89,7 @@ def main():
                  "diverged runs counted under each name (they rank worse than any finished run in the statistics)",
                  fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(root, "figures", "boxplots.png"), dpi=100)
-    plt.close(fig)
+    save_figure(fig, os.path.join(root, "figures"), "boxplots.png", dpi=100)
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
     for ax, (m, xlabel) in zip(axes, (("settling_time", "settling time into the 1 m band [s]"),
@@ -115,8 +112,7 @@ def main():
     axes[1].set_xscale("log")
     fig.suptitle("Empirical CDFs")
     fig.tight_layout()
-    fig.savefig(os.path.join(root, "figures", "ecdf.png"), dpi=100)
-    plt.close(fig)
+    save_figure(fig, os.path.join(root, "figures"), "ecdf.png", dpi=100)
     return 0
 
 

@@ -8,9 +8,7 @@ Uses Debian's python3-matplotlib and python3-numpy only.
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -35,8 +33,7 @@ def load(root, scenario, config):
 def save(fig, root, name):
     os.makedirs(os.path.join(root, "figures"), exist_ok=True)
     fig.tight_layout()
-    fig.savefig(os.path.join(root, "figures", name), dpi=110)
-    plt.close(fig)
+    save_figure(fig, os.path.join(root, "figures"), name, dpi=110)
 
 
 def tracking_figure(root, scenario, fig_no, title):

@@ -12,9 +12,7 @@ import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 KINDS = [("control", "control update (controller + observer)"),
@@ -59,12 +57,7 @@ def main(out_dir):
         ax.grid(axis="y", alpha=0.3)
         ax.legend(title="observer", fontsize=8, ncol=min(5, len(obs)))
     fig.tight_layout()
-    fig_dir = os.path.join(out_dir, "figures")
-    os.makedirs(fig_dir, exist_ok=True)
-    final = os.path.join(fig_dir, "timing.png")
-    tmp = os.path.join(fig_dir, ".timing.png.tmp%d" % os.getpid())
-    fig.savefig(tmp, dpi=120, format="png")
-    os.replace(tmp, final)
+    save_figure(fig, os.path.join(out_dir, "figures"), "timing.png", dpi=120)
     return 0
 
 

@@ -7,9 +7,7 @@ import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -39,10 +37,7 @@ def main(out):
     ax.legend()
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
-    tmp = os.path.join(fig_dir, ".convergence.tmp.png")
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, os.path.join(fig_dir, "convergence.png"))
-    plt.close(fig)
+    save_figure(fig, fig_dir, "convergence.png", dpi=120)
 
     tracks = {}
     for name in ("start", "best"):
@@ -69,9 +64,7 @@ def main(out):
         ax2.legend()
         ax2.grid(True, alpha=0.3)
         fig.tight_layout()
-        tmp = os.path.join(fig_dir, ".tracking.tmp.png")
-        fig.savefig(tmp, dpi=120)
-        os.replace(tmp, os.path.join(fig_dir, "tracking.png"))
+        save_figure(fig, fig_dir, "tracking.png", dpi=120)
         plt.close(fig)
 
 if __name__ == "__main__":

@@ -22,6 +22,11 @@ void Report::table(const std::vector<std::string>& header, const std::vector<std
 void Report::image(const std::string& path, const std::string& caption) {
   blocks_.push_back({Block::Image, 0, caption, {path}, {}});
 }
+void Report::figures_not_drawn(const std::string& note) {
+  if (note.empty()) return;
+  heading("Figures");
+  paragraph(note);
+}
 
 namespace {
 std::string md_cell(const std::string& s) {

@@ -15,6 +15,8 @@ class Report {
   void bullet_list(const std::vector<std::string>& items);
   void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
   void image(const std::string& relative_path, const std::string& caption);
+  // A "Figures" heading and `note` when the figures could not be drawn (nothing when note is empty).
+  void figures_not_drawn(const std::string& note);
   std::string markdown() const;
   std::string html() const;
 

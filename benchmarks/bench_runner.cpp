@@ -13,7 +13,8 @@
 #include <sstream>
 
 #include "analysis/report.hpp"
-#include "core/process.hpp"
+#include "core/interrupt.hpp"
+#include "experiments/figures.hpp"
 #include "bench_build_info.hpp"
 #include "experiments/bench_claim.hpp"
 #include "experiments/output_dir.hpp"
@@ -126,19 +127,8 @@ int run_bench(const BenchOptions& opt) {
   dir.commit();
 
   if (opt.figures) {
-    const std::string script = std::string(USVBENCH_SOURCE_DIR) + "/analysis/plot_timing.py";
-    std::string why;
-    try {
-      const ProgramExit e = run_program({USVBENCH_PYTHON, script, opt.out});  // argument vector, no shell
-      if (!e.ok()) why = e.describe();
-    } catch (const std::exception& ex) {
-      why = ex.what();
-    }
-    if (!why.empty())
-      std::fprintf(stderr,
-                   "usvbench bench: warning: %s %s failed (%s); no figures/timing.png "
-                   "(python3-matplotlib installed? see scripts/bootstrap.sh)\n",
-                   USVBENCH_PYTHON, script.c_str(), why.c_str());
+    draw_figures(ResultKind::bench, opt.out);  // a failure is a warning with the redraw command
+    throw_if_interrupted();
   }
   std::printf("bench: %zu benchmarks; bench.json, timing.csv, timing.md%s in %s\n", n,
               opt.figures ? ", figures/timing.png" : "", opt.out.c_str());

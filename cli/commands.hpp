@@ -7,6 +7,8 @@
 //   commands_sweep.cpp  montecarlo, merge
 //   commands_tune.cpp   tune, compare
 //   commands_bench.cpp  bench
+//   commands_figures.cpp figures
+//   options.cpp         checks of numeric options
 #pragma once
 
 #include <memory>
@@ -26,6 +28,13 @@ inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitDive
 // The help of the --progress option that simulate, reproduce and montecarlo share.
 inline constexpr const char* kProgressHelp =
     "auto (bar on a terminal, else a status line every 30 s), always (bar) or never";
+
+// Checks of numeric options, with the one message form of core/params.hpp
+// (parse_long, parse_seed), e.g. `--keep: must be an integer in [0, 1000000000]
+// (got "-1")`; main() prints it as a usage error (exit 2). cli/options.cpp.
+CLI::Validator integer_in(long lo, long hi);
+CLI::Validator seed_value();     // 0 .. 2^64 - 1, the parser of sweep and tune files
+CLI::Validator positive_real();  // a finite number > 0
 
 // One subcommand: its CLI11 node and the values its options are bound to.
 class Command {
@@ -50,5 +59,6 @@ CommandPtr setup_merge(CLI::App& app);
 CommandPtr setup_tune(CLI::App& app);
 CommandPtr setup_bench(CLI::App& app);
 CommandPtr setup_compare(CLI::App& app);
+CommandPtr setup_figures(CLI::App& app);
 
 }  // namespace usv::cli

@@ -50,7 +50,7 @@ CommandPtr setup_bench(CLI::App& app) {
                     "(names: control|derivative|rk4_step/<controller[.derivatives]>/<observer>, "
                     "run/<scenario>/<rk4|dp5>, scaling/..., montecarlo/threads:<n>)");
   bench->add_option("--repetitions", c->reps, "Repetitions of every benchmark (median, min, max over them)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(integer_in(1, 1000000))->capture_default_str();
   bench->add_flag("--no-figures", c->no_figures, "Skip figures/timing.png");
   bench->allow_extras();
   bench->footer(

@@ -152,7 +152,7 @@ CommandPtr setup_reproduce(CLI::App& app, std::string& progress) {
                          "comparison); writes runs/, summary.csv/json, claims.json, figures/, report.md/html");
   rep->add_option("--out,-o", c->opt.out, "Output folder")->capture_default_str();
   rep->add_option("--t-final", c->t_final, "Shorten every run to this horizon in s (for quick checks)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_real());
   rep->add_option("--threads", c->threads, "Worker threads, 1..1024 (0 = all cores)");
   rep->add_flag("--no-figures", c->no_figures, "Skip the matplotlib figures");
   rep->add_flag("--no-robustness", c->no_robustness,

@@ -113,15 +113,16 @@ CommandPtr setup_montecarlo(CLI::App& app, std::string& progress) {
   mc->add_option("--runs", c->runs, "Number of runs, 1..1e9 (overrides the sweep file)");
   mc->add_option("--threads", c->threads, "Worker threads, 1..1024 (0 = all cores)");
   mc->add_option("--seed", c->seed, "Master seed, 0..18446744073709551615 (overrides the sweep file)");
-  mc->add_option("--keep", c->keep, "Keep full trajectories of the first K runs")->check(CLI::NonNegativeNumber);
+  mc->add_option("--keep", c->keep, "Keep full trajectories of the first K runs")->check(integer_in(0, 1000000000L));
+  mc->add_flag("--force", c->opt.force, "Skip the size check of the trajectories kept by --keep (2 GB, free space)");
   mc->add_flag("--resume", c->opt.resume, "Continue an interrupted sweep in --out: run only what is missing");
   mc->add_option("--shard", c->shard, "Run only shard k of n (every n-th run), e.g. 1/2; combine with `usvbench merge`");
   mc->add_option("--stop-after", c->opt.max_tasks, "Stop after this many (run, configuration) tasks (tests resume)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(integer_in(0, 1000000000000L));
   mc->add_flag("--no-figures", c->no_figures, "Skip the matplotlib figures");
   mc->add_option("--progress", progress, kProgressHelp);
   mc->add_option("--replay", c->replay_dir, "Re-run one run of the sweep stored in this folder, with full trajectories");
-  mc->add_option("--run", c->replay_index, "With --replay: the run index")->check(CLI::NonNegativeNumber);
+  mc->add_option("--run", c->replay_index, "With --replay: the run index")->check(integer_in(0, 1000000000L));
   mc->add_option("--config", c->replay_config, "With --replay: only this configuration");
   return c;
 }

@@ -24,14 +24,14 @@ class TuneCommand : public Command {
   std::string file;
   usv::TuneOptions opt;
   long budget = 0;
-  long long seed = -1;
+  std::string seed;
   bool no_figures = false;
   std::vector<std::string> sets;
 
   int run() override {
     usv::TuneSpec spec = usv::load_tune(file, sets);
     if (budget > 0) spec.optimizer.budget = budget;
-    if (seed >= 0) spec.optimizer.seed = static_cast<std::uint64_t>(seed);
+    if (!seed.empty()) spec.optimizer.seed = usv::parse_seed(seed, "--seed");
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();
     std::optional<usv::OutputLock> lock;
@@ -58,14 +58,14 @@ class CompareCommand : public Command {
   std::string file;
   usv::CompareOptions opt;
   long budget = 0;
-  long long seed = -1;
+  std::string seed;
   bool no_figures = false;
 
   int run() override {
     std::optional<long> b;
     std::optional<std::uint64_t> sd;
     if (budget > 0) b = budget;
-    if (seed >= 0) sd = static_cast<std::uint64_t>(seed);
+    if (!seed.empty()) sd = usv::parse_seed(seed, "--seed");
     usv::CompareSpec spec = usv::load_compare(file, b, sd);
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();
@@ -98,15 +98,15 @@ CommandPtr setup_tune(CLI::App& app) {
                          "best.json, history.csv, summary.json, figures/, report.md/html (docs/tuning.md)");
   tn->add_option("tune", c->file, "Tune file (JSON, docs/tuning.md)")->required();
   tn->add_option("--out,-o", c->opt.out, "Output folder")->required();
-  tn->add_option("--budget", c->budget, "Evaluations (overrides optimizer.budget)")->check(CLI::PositiveNumber);
+  tn->add_option("--budget", c->budget, "Evaluations (overrides optimizer.budget)")->check(integer_in(1, 1000000000L));
   tn->add_option("--threads", c->opt.threads, "Worker threads over the draws of one evaluation (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
-  tn->add_option("--seed", c->seed, "NLopt seed (overrides optimizer.seed)")->check(CLI::NonNegativeNumber);
+      ->check(integer_in(0, 1024));
+  tn->add_option("--seed", c->seed, "NLopt seed (overrides optimizer.seed)")->check(seed_value());
   tn->add_flag("--resume", c->opt.resume, "Replay DIR/tune.journal.csv and continue where it stopped");
   tn->add_option("--set", c->sets, "Override a key of the base scenario: dotted.path=value (repeatable)")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   tn->add_option("--stop-after", c->opt.stop_after, "Stop after this many evaluations in total (tests --resume)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, 1000000000L));
   tn->add_flag("--no-figures", c->no_figures, "Skip the tracks and matplotlib figures");
   return c;
 }
@@ -120,9 +120,9 @@ CommandPtr setup_compare(CLI::App& app) {
   cmp->add_option("compare", c->file, "Compare file (JSON, docs/tuning.md)")->required();
   cmp->add_option("--out,-o", c->opt.out, "Output folder")->required();
   cmp->add_option("--budget", c->budget, "Evaluations per controller (overrides optimizer.budget)")
-      ->check(CLI::PositiveNumber);
-  cmp->add_option("--threads", c->opt.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  cmp->add_option("--seed", c->seed, "NLopt seed (overrides optimizer.seed)")->check(CLI::NonNegativeNumber);
+      ->check(integer_in(1, 1000000000L));
+  cmp->add_option("--threads", c->opt.threads, "Worker threads (0 = all cores)")->check(integer_in(0, 1024));
+  cmp->add_option("--seed", c->seed, "NLopt seed (overrides optimizer.seed)")->check(seed_value());
   cmp->add_flag("--resume", c->opt.resume, "Continue the tunes and the held-out sweep from their journals");
   cmp->add_flag("--no-figures", c->no_figures, "Skip the tracks and matplotlib figures");
   return c;

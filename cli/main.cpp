@@ -38,12 +38,14 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
   commands.push_back(setup_tune(app));
   commands.push_back(setup_bench(app));
   commands.push_back(setup_compare(app));
+  commands.push_back(setup_figures(app));
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? kExitOk : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "usvbench: error: %s\nRun with --help for more information.\n", e.what());
+    return kExitBadInput;
   }
 
   usv::install_interrupt_handlers();

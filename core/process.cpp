@@ -1,8 +1,12 @@
 #include "core/process.hpp"
 
+#include "core/interrupt.hpp"
+
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+
+#include <time.h>
 
 #include <signal.h>
 #include <spawn.h>
@@ -53,10 +57,22 @@ ProgramExit run_program(const std::vector<std::string>& argv) {
   ::posix_spawnattr_destroy(&attr);
   if (rc != 0)
     throw std::runtime_error("cannot start `" + quote_argv(argv) + "`: " + std::strerror(rc));
+  // Polled, so that a SIGINT/SIGTERM that reached usvbench (core/interrupt.hpp)
+  // stops the child too, by a SIGTERM to its process group: nothing is left
+  // drawing into the folder after usvbench has exited.
   int status = 0;
+  bool stopped = false;
   for (;;) {
-    if (::waitpid(pid, &status, 0) == pid) break;
-    if (errno != EINTR) throw std::runtime_error("waiting for `" + quote_argv(argv) + "`: " + std::strerror(errno));
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR)
+      throw std::runtime_error("waiting for `" + quote_argv(argv) + "`: " + std::strerror(errno));
+    if (!stopped && interrupted()) {
+      ::kill(-pid, SIGTERM);
+      stopped = true;
+    }
+    const struct timespec pause = {0, 10 * 1000 * 1000};  // 10 ms
+    ::nanosleep(&pause, nullptr);
   }
   ProgramExit e;
   if (WIFEXITED(status)) {

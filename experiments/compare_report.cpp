@@ -8,7 +8,8 @@
 #include <filesystem>
 
 #include "analysis/report.hpp"
-#include "core/process.hpp"
+#include "core/interrupt.hpp"
+#include "experiments/figures.hpp"
 #include "experiments/compare_internal.hpp"
 #include "experiments/output_dir.hpp"
 
@@ -22,25 +23,6 @@ namespace {
 std::string opt_fmt(const std::optional<double>& v) { return v ? fmt(*v) : "—"; }
 json opt_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 double num(const json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
-
-std::vector<std::string> draw_figures(const CompareSpec& s, const std::string& out) {
-  const std::string script = std::string(USVBENCH_SOURCE_DIR) + "/analysis/plot_compare.py";
-  std::vector<std::string> argv = {USVBENCH_PYTHON, script, out};
-  for (const auto& c : s.controllers) argv.push_back(c.name);
-  fs::create_directories(out + "/figures");
-  try {
-    const ProgramExit e = run_program(argv);
-    if (!e.ok()) throw std::runtime_error(e.describe());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "compare: warning: %s failed (%s); no figures (python3-matplotlib installed?)\n",
-                 quote_argv(argv).c_str(), e.what());
-    return {};
-  }
-  std::vector<std::string> figs;
-  for (const char* f : {"convergence.png", "tracking.png"})
-    if (fs::exists(out + "/figures/" + f)) figs.push_back(f);
-  return figs;
-}
 
 json compare_json(const CompareSpec& s, const Outputs& o) {
   json j = json::object();
@@ -95,7 +77,8 @@ json compare_json(const CompareSpec& s, const Outputs& o) {
 
 void write_outputs(const CompareSpec& s, const CompareOptions& opt, const Outputs& o) {
   write_file_atomic(opt.out + "/compare.json", compare_json(s, o).dump(2) + "\n");
-  const std::vector<std::string> figs = opt.figures ? draw_figures(s, opt.out) : std::vector<std::string>{};
+  const FigureDraw drawn = opt.figures ? draw_figures(ResultKind::compare, opt.out) : FigureDraw{};
+  const std::vector<std::string>& figs = drawn.files;
   const TuneSpec& t0 = s.controllers[0].tune;
 
   Report rep("usvbench compare: every controller with its own tuned gains");
@@ -170,8 +153,10 @@ void write_outputs(const CompareSpec& s, const CompareOptions& opt, const Output
     rep.image("figures/tracking.png", "x-y path and e_p(t) on the first training draw: tuned (solid) and printed/default "
                                       "(dashed) gains of every controller");
   }
+  rep.figures_not_drawn(drawn.report_note(opt.out));
   write_file_atomic(opt.out + "/report.md", rep.markdown());
   write_file_atomic(opt.out + "/report.html", rep.html());
+  throw_if_interrupted();  // Ctrl-C while drawing: the results and report are written, exit 130/143
 }
 
 }  // namespace compare_detail

@@ -13,7 +13,8 @@
 
 #include "analysis/sweep_report.hpp"
 #include "analysis/sweep_summary.hpp"
-#include "core/process.hpp"
+#include "core/interrupt.hpp"
+#include "experiments/figures.hpp"
 #include "experiments/journal.hpp"
 #include "experiments/output_dir.hpp"
 #include "experiments/progress.hpp"
@@ -36,6 +37,7 @@ JournalRow run_task(const Sweep& s, const std::string& out, long run, std::size_
   try {
     if (run < s.keep) {
       RunOptions ro;
+      ro.force = true;  // the kept trajectories were sized before the sweep started (check_kept_size)
       metrics = run_to_dir(spec, out + "/trajectories/run_" + std::to_string(run) + "/" + s.configs[c].name, ro).metrics;
     } else {
       metrics = run_in_memory(build_scenario(spec)).metrics;
@@ -46,18 +48,6 @@ JournalRow run_task(const Sweep& s, const std::string& out, long run, std::size_
   return make_journal_row(s, run, c, d, metrics->diverged ? RowStatus::diverged : RowStatus::ok, &*metrics);
 }
 
-// Draws the figures with analysis/plot_montecarlo.py (argument vector, no shell); returns the png names.
-std::vector<std::string> draw_figures(const std::string& dir) {
-  const std::string script = std::string(USVBENCH_SOURCE_DIR) + "/analysis/plot_montecarlo.py";
-  run_program_checked({USVBENCH_PYTHON, script, dir}, "figures");
-  std::vector<std::string> figs;
-  for (const auto& e : fs::directory_iterator(dir + "/figures"))
-    if (e.path().extension() == ".png") figs.push_back(e.path().filename().string());
-  std::sort(figs.begin(), figs.end());
-  return figs;
-}
-
-// Writes runs.csv (sorted rows), summary, paired comparisons, figures and report; returns the diverged count.
 // Writes runs.csv, the summaries, figures and report; returns (diverged, invalid) over all configurations.
 std::pair<long, long> finalize(const std::string& dir, const Sweep& s, const std::vector<JournalRow>& rows,
                                bool figures) {
@@ -72,16 +62,36 @@ std::pair<long, long> finalize(const std::string& dir, const Sweep& s, const std
   write_file_atomic(dir + "/summary.csv", summary_csv(sum));
   write_file_atomic(dir + "/paired.json", paired_json(sum));
   write_file_atomic(dir + "/paired.csv", paired_csv(sum));
-  const std::vector<std::string> figs = figures ? draw_figures(dir) : std::vector<std::string>{};
-  const Report rep = sweep_report(s.runs, s.seed, sum, figs);
+  const FigureDraw figs = figures ? draw_figures(ResultKind::montecarlo, dir) : FigureDraw{};
+  Report rep = sweep_report(s.runs, s.seed, sum, figs.files);
+  rep.figures_not_drawn(figs.report_note(dir));
   write_file_atomic(dir + "/report.md", rep.markdown());
   write_file_atomic(dir + "/report.html", rep.html());
+  throw_if_interrupted();  // Ctrl-C while drawing: the results and report are written, exit 130/143
   long invalid = 0;
   for (const auto& c : sum.per_config) invalid += c.invalid;
   return {sum.diverged, invalid};
 }
 
 }  // namespace
+
+void check_kept_size(const Sweep& s, long kept_runs, const std::string& out) {
+  if (kept_runs <= 0) return;
+  const RunDraw d0 = draw_run(s, 0);
+  double bytes = 0;
+  for (std::size_t c = 0; c < s.configs.size(); ++c)
+    bytes += estimated_trajectory_rows(build_scenario(configured_scenario(s, d0, c)).sim) * kTrajectoryBytesPerRow;
+  bytes *= static_cast<double>(kept_runs);
+  const std::string what = std::to_string(kept_runs) + " runs x " + std::to_string(s.configs.size()) +
+                           " configurations of trajectories, about " + format_number(std::round(bytes / 1e6)) + " MB";
+  if (bytes > kMaxTrajectoryBytes)
+    throw InputError("--keep: would write " + what + ", beyond the " + format_number(kMaxTrajectoryBytes / 1e9) +
+                     " GB ceiling; keep fewer runs, raise simulation.output_interval, or pass --force");
+  const double avail = free_bytes(out);
+  if (avail >= 0 && bytes > avail)
+    throw InputError("--keep: would write " + what + ", but only " + format_number(std::round(avail / 1e6)) +
+                     " MB are free for " + out + "; keep fewer runs, free space, or pass --force");
+}
 
 MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
@@ -93,6 +103,11 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   const Shard shard{opt.shard_k, opt.shard_n};
   shard.validate();
   resolve_threads(opt.threads);  // bad --threads fails before anything is written
+  if (!opt.force) {
+    long kept = 0;
+    for (long i = 0; i < std::min<long>(s.keep, s.runs); ++i) kept += shard.holds(i) ? 1 : 0;
+    check_kept_size(s, kept, opt.out);
+  }
 
   // Under MPI only the writer (rank 0) touches the folder; the other ranks read
   // the journal it prepared, so that every rank derives the same task list.

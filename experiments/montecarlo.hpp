@@ -25,6 +25,7 @@ struct MonteCarloOptions {
   long shard_k = 1, shard_n = 1;  // this process runs i with i % n == k - 1
   bool progress = false;
   bool figures = true;
+  bool force = false;     // skip the size check of kept trajectories (check_kept_size)
   long max_tasks = -1;    // stop after this many new tasks (simulates an interruption; tests)
 };
 
@@ -39,6 +40,12 @@ struct MonteCarloResult {
 };
 
 MonteCarloResult montecarlo(const MonteCarloOptions& opt);
+
+// The trajectories kept by --keep K (K runs of the shard x every configuration,
+// each sized as run 0's, experiments/run.hpp): refused as bad input naming
+// --keep when their estimate exceeds kMaxTrajectoryBytes (2 GB) in all or the
+// free space of `out`'s file system. --force (opt.force) lifts the check.
+void check_kept_size(const Sweep& s, long kept_runs, const std::string& out);
 
 // Combines shard folders into `out`: the same files a single process writes.
 MonteCarloResult merge_shards(const std::vector<std::string>& dirs, const std::string& out, bool figures);

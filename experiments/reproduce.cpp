@@ -13,7 +13,8 @@
 
 #include "analysis/claims.hpp"
 #include "analysis/report.hpp"
-#include "core/process.hpp"
+#include "core/interrupt.hpp"
+#include "experiments/figures.hpp"
 #include "experiments/bench_claim.hpp"
 #include "experiments/claim_robustness.hpp"
 #include "experiments/output_dir.hpp"
@@ -120,7 +121,7 @@ std::string header_of(Metric id) {
 }
 
 void write_report(const std::string& dir, const std::vector<ReproductionRun>& plan, const std::vector<RunMetrics>& metrics,
-                  const std::vector<ClaimResult>& claims, const std::vector<std::string>& figures, double wall,
+                  const std::vector<ClaimResult>& claims, const FigureDraw& figures, double wall,
                   const ReproduceOptions& opt) {
   Report r("usvbench reproduction: Xu et al. (2024), BINN-NTSM control of an underactuated USV");
   r.paragraph("Every number below comes from the runs in `runs/` of this folder (trajectory.csv, metrics.json and the "
@@ -175,9 +176,10 @@ void write_report(const std::string& dir, const std::vector<ReproductionRun>& pl
                                "D, eq. 38 form); no controller overrides it, so each comparison isolates the sliding design."
                              : "Configurations that override their scenario's virtual law: " + over + ".");
   }
-  if (!figures.empty()) {
+  r.figures_not_drawn(figures.report_note(dir));
+  if (!figures.files.empty()) {
     r.heading("Figures (redrawn from our runs)");
-    for (const auto& f : figures) r.image("figures/" + f, f);
+    for (const auto& f : figures.files) r.image("figures/" + f, f);
   }
   r.paragraph("Wall time of this reproduction: " + fmt(wall, 3) + " s.");
   write_file_atomic(dir + "/report.md", r.markdown());
@@ -256,17 +258,10 @@ int reproduce(const ReproduceOptions& opt) {
   write_file_atomic(opt.out + "/summary.json", summary.dump(2) + "\n");
   write_file_atomic(opt.out + "/claims.json", claims_json(claims).dump(2) + "\n");
 
-  std::vector<std::string> figures;
-  if (opt.figures) {
-    const std::string script = std::string(USVBENCH_SOURCE_DIR) + "/analysis/plot_reproduction.py";
-    run_program_checked({USVBENCH_PYTHON, script, opt.out},
-                        "figures (python3-matplotlib installed? see scripts/bootstrap.sh)");
-    for (const auto& e : fs::directory_iterator(opt.out + "/figures"))
-      if (e.path().extension() == ".png") figures.push_back(e.path().filename().string());
-    std::sort(figures.begin(), figures.end());
-  }
+  const FigureDraw figures = opt.figures ? draw_figures(ResultKind::reproduction, opt.out) : FigureDraw{};
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_report(opt.out, plan, typed, claims, figures, wall, opt);
+  throw_if_interrupted();  // Ctrl-C while drawing: the results and report are written, exit 130/143
   return diverged;
 }
 

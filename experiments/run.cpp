@@ -22,9 +22,8 @@ std::string gigabytes(double b) {
   std::snprintf(buf, sizeof buf, "%.3g GB", b / 1e9);
   return buf;
 }
+}  // namespace
 
-// Free bytes for an unprivileged writer in the file system that holds `dir`
-// (or its nearest existing parent); negative if unknown.
 double free_bytes(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -37,7 +36,6 @@ double free_bytes(const std::string& dir) {
   if (::statvfs(p.c_str(), &v) != 0) return -1;
   return static_cast<double>(v.f_bavail) * static_cast<double>(v.f_frsize);
 }
-}  // namespace
 
 double estimated_trajectory_rows(const SimulationParams& sim) {
   return std::floor(sim.t_final / sim.output_interval + 1e-6) + 1;  // t = 0, then every output_interval

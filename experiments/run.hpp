@@ -32,6 +32,9 @@ struct RunOptions {
 constexpr double kTrajectoryBytesPerRow = 600;  // measured: 581 bytes per row for paper_straight
 constexpr double kMaxTrajectoryBytes = 2e9;
 double estimated_trajectory_rows(const SimulationParams& sim);
+// Free bytes for an unprivileged writer in the file system that holds `dir`
+// (or its nearest existing parent); negative if unknown.
+double free_bytes(const std::string& dir);
 void check_output_size(const Scenario& s, const std::string& out_dir);
 
 // Builds the scenario first (bad input throws InputError before anything is

@@ -6,7 +6,8 @@
 #include <filesystem>
 
 #include "analysis/report.hpp"
-#include "core/process.hpp"
+#include "core/interrupt.hpp"
+#include "experiments/figures.hpp"
 #include "experiments/output_dir.hpp"
 #include "experiments/run.hpp"
 #include "experiments/scenario.hpp"
@@ -26,29 +27,8 @@ std::string join_values(const std::vector<std::string>& keys, const std::vector<
   return s;
 }
 
-// analysis/plot_tune.py with /usr/bin/python3 (no shell); the figures drawn, none on failure.
-std::vector<std::string> draw_figures(const std::string& out) {
-  const std::string script = std::string(USVBENCH_SOURCE_DIR) + "/analysis/plot_tune.py";
-  int rc = -1;
-  try {
-    const ProgramExit e = run_program({USVBENCH_PYTHON, script, out});
-    rc = e.exited ? e.exit_code : -1;
-  } catch (const std::exception&) {
-    rc = -1;
-  }
-  std::vector<std::string> figures;
-  if (rc != 0) {
-    std::fprintf(stderr, "tune: warning: %s %s failed (exit %d); no figures (python3-matplotlib installed?)\n",
-                 USVBENCH_PYTHON, script.c_str(), rc);
-    return figures;
-  }
-  for (const char* f : {"convergence.png", "tracking.png"})
-    if (fs::exists(out + "/figures/" + f)) figures.push_back(f);
-  return figures;
-}
-
 void write_report(const TuneSpec& s, const TuneOptions& opt, const TuneRun& run, const TuneResult& res,
-                  const json& summary, const std::vector<std::string>& figures) {
+                  const json& summary, const FigureDraw& figures) {
   const OptimizerSettings& o = s.optimizer;
   const auto keys = tuned_keys(s);
   const Row& best = run.rows[static_cast<std::size_t>(run.best_index)];
@@ -95,7 +75,8 @@ void write_report(const TuneSpec& s, const TuneOptions& opt, const TuneRun& run,
                     b.is_null() ? fmt(std::nan("")) : fmt(b.get<double>())});
   }
   rep.table({"metric", "unit", "start", "best"}, mrow);
-  if (!figures.empty()) {
+  rep.figures_not_drawn(figures.report_note(opt.out));
+  if (figures.ok() && !figures.files.empty()) {
     rep.heading("Figures");
     rep.image("figures/convergence.png", "best objective so far vs evaluation");
     rep.image("figures/tracking.png", "x-y path on " + s.train[0].label + ": start vs best gains");
@@ -184,20 +165,20 @@ TuneResult finish_tune(const TuneSpec& s, const TuneOptions& opt, const TuneRun&
   write_file_atomic(opt.out + "/history.csv", hist);
 
   // Tracks of the start and best gains on the first training scenario, and the figures.
-  std::vector<std::string> figures;
+  FigureDraw figures;
   if (opt.figures) {
     RunOptions ro;
     ro.write_trajectory = true;
     run_to_dir(candidate_scenario(s, s.train[0].scenario, run.start), opt.out + "/tracks/start", ro);
     run_to_dir(candidate_scenario(s, s.train[0].scenario, best.x), opt.out + "/tracks/best", ro);
-    fs::create_directories(opt.out + "/figures");
-    figures = draw_figures(opt.out);
+    figures = draw_figures(ResultKind::tune, opt.out);
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary["wall_seconds"] = res.wall_seconds;
   summary["replayed_from_journal"] = run.replayed;
   write_file_atomic(opt.out + "/summary.json", summary.dump(2) + "\n");
   write_report(s, opt, run, res, summary, figures);
+  throw_if_interrupted();  // Ctrl-C while drawing: the results and report are written, exit 130/143
   return res;
 }
 

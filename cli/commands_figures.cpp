@@ -1,0 +1,43 @@
+// usvbench figures DIR: draws again the figures of a result folder, e.g. after
+// matplotlib was missing or a Ctrl-C stopped the drawing (experiments/figures.hpp).
+#include <cstdio>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "core/interrupt.hpp"
+#include "core/params.hpp"
+#include "experiments/figures.hpp"
+#include "experiments/output_lock.hpp"
+
+namespace usv::cli {
+namespace {
+
+class FiguresCommand : public Command {
+ public:
+  std::string dir;
+
+  int run() override {
+    const usv::ResultKind kind = usv::detect_result_kind(dir);
+    const usv::OutputLock lock(dir);  // one writer per folder: not while its command still runs
+    const usv::FigureDraw d = usv::draw_figures(kind, dir);
+    usv::throw_if_interrupted();
+    if (!d.ok()) return kExitFailure;  // the warning names the reason
+    std::printf("figures: %zu figure(s) of %s in %s/figures\n", d.files.size(), usv::result_kind_name(kind),
+                usv::printable(dir).c_str());
+    return kExitOk;
+  }
+};
+
+}  // namespace
+
+CommandPtr setup_figures(CLI::App& app) {
+  auto c = std::make_unique<FiguresCommand>();
+  auto* f = c->sub = app.add_subcommand(
+      "figures",
+      "Draw again the figures of a result folder of reproduce, montecarlo, merge, tune, compare or bench "
+      "(e.g. after matplotlib was missing or the drawing was interrupted)");
+  f->add_option("dir", c->dir, "The result folder")->required();
+  return c;
+}
+
+}  // namespace usv::cli
