@@ -117,6 +117,11 @@ Scenario build_scenario(const json& j) {
   s.nominal = read_params<VesselParams>(section(j, "vessel", empty), "vessel", false);
   s.model_error = read_params<ModelErrorParams>(section(j, "model_error", empty), "model_error", false);
   s.vessel = s.model_error.apply(s.nominal);
+  try {  // the perturbed plant within the same bounds as vessel
+    s.vessel.validate("vessel");
+  } catch (const InputError& e) {
+    throw InputError(std::string("model_error: the plant's vessel * (1 + error) is out of bounds: ") + e.what());
+  }
   s.initial = read_params<InitialParams>(section(j, "initial", empty), "initial", false);
   s.sim = read_params<SimulationParams>(section(j, "simulation", empty), "simulation", false);
   s.metrics = read_params<MetricsParams>(section(j, "metrics", empty), "metrics", false);

@@ -56,6 +56,15 @@ TEST_F(CliTest, DeeplyNestedSweepDescriptionIsRefusedAtOnce) {
   EXPECT_TRUE(files_in(root_ / "mc").empty());
 }
 
+TEST_F(CliTest, ImplausibleVesselCoefficientsAreBadInputNotADivergence) {
+  expect_bad_input(paper("paper_straight"), {kFast, "vessel.m11=1e308"}, {"vessel.m11", "must be <= 1e15"});
+  expect_bad_input(paper("paper_straight"), {kFast, "vessel.d33=2e15"}, {"vessel.d33", "must be <= 1e15"});
+  // The perturbed plant too: 1.2e5 * (1 + 1e12) > 1e15.
+  expect_bad_input(paper("paper_straight"), {kFast, "model_error.m11=1e12"}, {"model_error", "vessel.m11"});
+  fs::path out;  // a very large but possible vessel still runs
+  EXPECT_NE(simulate(paper("paper_straight"), {kFast, "vessel.m33=1e14"}, out).exit_code, 2);
+}
+
 TEST_F(CliTest, HugeSetIndexExits2NamingTheKey) {
   expect_bad_input(paper("paper_straight"), {kFast, "initial.eta.99999999999999999999=1"},
                    {"initial.eta.99999999999999999999", "out of range"});
