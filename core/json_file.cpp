@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <set>
 #include <vector>
 
@@ -221,6 +222,16 @@ json load_json_file(const std::string& path) {
   std::fclose(f);
   if (failed) throw InputError(path + ": cannot read (" + std::strerror(err) + ")");
   return parse_json_strict(text, path);
+}
+
+json load_maybe_path(const json& j, const std::string& base_dir, const std::string& what) {
+  if (j.is_string()) {
+    std::filesystem::path p(j.get<std::string>());
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    return load_json_file(p.string());
+  }
+  if (!j.is_object()) throw InputError(what + ": must be a scenario object or a path to one");
+  return j;
 }
 
 }  // namespace usv

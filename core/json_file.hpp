@@ -36,6 +36,11 @@ json parse_json_strict(const std::string& text, const std::string& origin);
 // Reads and strictly parses a file; a missing or unreadable file is an InputError.
 json load_json_file(const std::string& path);
 
+// A scenario (or fragment) given inline as an object, or as a path to a JSON
+// file, relative paths taken from base_dir (the folder of the file that names
+// it); anything else is an InputError naming `what`.
+json load_maybe_path(const json& j, const std::string& base_dir, const std::string& what);
+
 // True if `s` is valid UTF-8 (no overlongs, no surrogates, <= U+10FFFF).
 bool valid_utf8(const std::string& s);
 

@@ -116,6 +116,10 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   if (dist.is_writer()) rows = open_journal(opt.out, s, shard, opt.resume);
   dist.barrier();
   if (!dist.is_writer()) rows = read_journal(opt.out + "/" + kJournalFile, s);
+  // Every rank has read the same rows before the writer appends a new one (rank 0
+  // runs tasks too): otherwise a worker could count a fresh row as done, and the
+  // ranks' task lists would differ.
+  dist.barrier();
   std::set<std::pair<long, std::size_t>> done;
   for (const auto& r : rows) done.insert({r.record.run, r.record.config});
   std::vector<std::pair<long, std::size_t>> todo;

@@ -1,5 +1,7 @@
 #include "experiments/sweep.hpp"
 
+#include "core/json_file.hpp"
+
 #include <cmath>
 #include <filesystem>
 
@@ -11,16 +13,6 @@ namespace usv {
 namespace fs = std::filesystem;
 
 namespace {
-
-json load_maybe_path(const json& j, const std::string& base_dir, const std::string& what) {
-  if (j.is_string()) {
-    fs::path p(j.get<std::string>());
-    if (p.is_relative()) p = fs::path(base_dir) / p;
-    return load_json_file(p.string());
-  }
-  if (!j.is_object()) throw InputError(what + ": must be a scenario object or a path to one");
-  return j;
-}
 
 bool valid_config_name(const std::string& n) {
   if (n.empty() || n.size() > 64 || n == "." || n == "..") return false;

@@ -6,13 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "core/json_file.hpp"
+
 #include "experiments/tune.hpp"
 
 namespace usv {
 namespace tune_detail {
 
-// A scenario object, or a path to one relative to base_dir.
-json load_maybe_path(const json& j, const std::string& base_dir, const std::string& what);
+using usv::load_maybe_path;  // core/json_file.hpp
 // Builds `scenario`; an InputError gets `what` in front.
 void check_builds(const json& scenario, const std::string& what);
 // A finite number at `key` (its default when absent and not required).

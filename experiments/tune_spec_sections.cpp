@@ -14,16 +14,6 @@ namespace tune_detail {
 
 namespace fs = std::filesystem;
 
-json load_maybe_path(const json& j, const std::string& base_dir, const std::string& what) {
-  if (j.is_string()) {
-    fs::path p(j.get<std::string>());
-    if (p.is_relative()) p = fs::path(base_dir) / p;
-    return load_json_file(p.string());
-  }
-  if (!j.is_object()) throw InputError(what + ": must be a scenario object or a path to one");
-  return j;
-}
-
 // Builds `scenario`; an InputError gets `what` in front.
 void check_builds(const json& scenario, const std::string& what) {
   try {

@@ -16,16 +16,14 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir_test.hpp"
 #include "test_util.hpp"
 
 namespace usv::clitest {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using test::CliResult;
 
 inline std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -39,40 +37,12 @@ inline void write_text(const fs::path& p, const std::string& s) {
   out << s;
 }
 
-inline std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using test::quote;
 
-// A fresh folder per test, removed afterwards.
-class CliTest : public ::testing::Test {
+// A fresh folder per test (root_), removed afterwards.
+class CliTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("usvbench_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" + info->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-
-  CliResult run(const std::vector<std::string>& args, const std::string& env = "") {
-    const fs::path o = root_ / "stdout.txt", e = root_ / "stderr.txt";
-    std::string cmd = "CI=1 " + env + " " + quote(USVBENCH_BINARY);
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " >" + quote(o.string()) + " 2>" + quote(e.string()) + " </dev/null";
-    const int rc = std::system(cmd.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = read_text(o);
-    r.err = read_text(e);
-    return r;
-  }
+  CliResult run(const std::vector<std::string>& args, const std::string& env = "") { return run_cli(args, env); }
 
   // simulate <scenario> --out <fresh dir> --set ... ; the folder is returned in out_dir.
   CliResult simulate(const std::string& scenario, const std::vector<std::string>& sets, fs::path& out_dir) {
@@ -116,7 +86,6 @@ class CliTest : public ::testing::Test {
     EXPECT_TRUE(files_in(out).empty()) << what << ": output folder has files";
   }
 
-  fs::path root_;
   int runs_ = 0, files_ = 0;
 };
 

@@ -18,6 +18,7 @@
 
 #include "analysis/metric_schema.hpp"
 #include "core/params.hpp"
+#include "temp_dir_test.hpp"
 #include "test_util.hpp"
 
 namespace usv {
@@ -29,34 +30,21 @@ using test::lines;
 using test::fields;
 using test::without_wall;
 
-class CompareTest : public ::testing::Test {
+class CompareTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    root_ = fs::temp_directory_path() / ("usvbench_compare_" + std::to_string(::getpid()) + "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
   int run(const std::vector<std::string>& args, int ranks = 0) {
-    std::string cmd = "CI=1 ";
+    std::string launcher, binary = USVBENCH_BINARY;
 #ifdef USVBENCH_MPI_BINARY
-    if (ranks > 0)
-      cmd += quote(USVBENCH_MPIRUN) + " --allow-run-as-root --oversubscribe -n " + std::to_string(ranks) + " " +
-             quote(USVBENCH_MPI_BINARY);
-    else
+    if (ranks > 0) {
+      launcher = quote(USVBENCH_MPIRUN) + " --allow-run-as-root --oversubscribe -n " + std::to_string(ranks);
+      binary = USVBENCH_MPI_BINARY;
+    }
 #endif
-      cmd += quote(USVBENCH_BINARY);
     (void)ranks;
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " >" + quote((root_ / "out.txt").string()) + " 2>" + quote((root_ / "err.txt").string()) + " </dev/null";
-    const int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    last_ = run_cli(args, "", launcher, binary);
+    return last_.exit_code;
   }
-  std::string err() const { return test::slurp((root_ / "err.txt").string()); }
+  std::string err() const { return last_.err; }
   std::string file(const json& j) {
     const fs::path p = root_ / ("compare" + std::to_string(files_++) + ".json");
     std::ofstream(p) << j.dump(2);
@@ -85,7 +73,7 @@ class CompareTest : public ::testing::Test {
             {"optimizer", {{"budget", 8}, {"seed", 1}}},
             {"claims", {{"t_final", 3}}}};
   }
-  fs::path root_;
+  test::CliResult last_;
   int files_ = 0;
 };
 

@@ -18,6 +18,7 @@
 #include "experiments/run.hpp"
 #include "experiments/scenario.hpp"
 #include "experiments/tune.hpp"
+#include "temp_dir_test.hpp"
 #include "test_util.hpp"
 
 namespace usv {
@@ -29,38 +30,11 @@ using test::lines;
 using test::fields;
 using test::without_wall;
 
-struct Cli {
-  int exit_code = -1;
-  std::string out, err;
-};
+using Cli = test::CliResult;
 
-class TuneTest : public ::testing::Test {
+class TuneTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    root_ = fs::temp_directory_path() / ("usvbench_tune_" + std::to_string(::getpid()) + "_" +
-                                         std::to_string(counter++) + "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-
-  Cli run(const std::vector<std::string>& args) {
-    const fs::path o = root_ / "stdout.txt", e = root_ / "stderr.txt";
-    std::string cmd = "CI=1 " + quote(USVBENCH_BINARY);
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " >" + quote(o.string()) + " 2>" + quote(e.string()) + " </dev/null";
-    const int rc = std::system(cmd.c_str());
-    Cli r;
-    r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = test::slurp(o.string());
-    r.err = test::slurp(e.string());
-    return r;
-  }
+  Cli run(const std::vector<std::string>& args) { return run_cli(args); }
 
   std::string file(const json& j) {
     const fs::path p = root_ / ("tune" + std::to_string(files_++) + ".json");
@@ -79,7 +53,6 @@ class TuneTest : public ::testing::Test {
             {"optimizer", {{"budget", budget}, {"seed", 3}}}};
   }
 
-  fs::path root_;
   int files_ = 0;
 };
 
