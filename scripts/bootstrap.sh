@@ -7,6 +7,8 @@ packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libnlopt-cxx-de
           clang-14 libfuzzer-14-dev libomp-14-dev)  # the last three: scripts/fuzz.sh
 # Open MPI for usvbench-mpi (Monte Carlo and tuning over the ranks of an MPI job).
 packages+=(libopenmpi-dev openmpi-bin)
+# valgrind for scripts/instructions.sh (instructions per closed-loop derivative, callgrind).
+packages+=(valgrind)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
