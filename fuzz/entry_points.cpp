@@ -6,6 +6,7 @@
 #include "core/json_file.hpp"
 #include "experiments/scenario.hpp"
 #include "experiments/sweep.hpp"
+#include "experiments/tune.hpp"
 
 namespace usv::fuzz {
 
@@ -46,7 +47,34 @@ void pin_paths(json& j) {
         if (auto f = c.find("fragment"); f != c.end() && f->is_string()) *f = "../scenarios/paper_circle.json";
 }
 
+// Pins the paths of a tune file and bounds its draws.
+void pin_tune(json& j) {
+  if (!j.is_object()) return;
+  if (auto it = j.find("base"); it != j.end() && it->is_string()) *it = "../scenarios/paper_straight.json";
+  for (const char* section : {"train", "test"}) {
+    auto d = j.find(section);
+    if (d == j.end() || !d->is_object()) continue;
+    if (auto sw = d->find("sweep"); sw != d->end()) {
+      if (sw->is_string())
+        *sw = "../sweeps/paper_straight_mc.json";
+      else
+        pin_paths(*sw);
+    }
+    if (auto n = d->find("draws"); n != d->end() && n->is_number() && n->get<double>() > 16) *n = 16;
+  }
+}
+
 }  // namespace
+
+std::string check_tune_bytes(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  return guarded([&]() -> std::string {
+    json j = parse_json_strict(text, "fuzz_tune.json");
+    pin_tune(j);
+    const TuneSpec s = tune_from_json(j, source("tuning"));
+    return check_valid(s.base);
+  });
+}
 
 std::string check_scenario_bytes(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -18,6 +18,10 @@ std::string check_scenario_bytes(const std::uint8_t* data, std::size_t size);
 // scenarios so that inputs cannot read arbitrary files): sweep_from_json, then
 // the scenarios of runs 0 and 1 for every configuration.
 std::string check_sweep_bytes(const std::uint8_t* data, std::size_t size);
+// The bytes as a tune file (tune_from_json; base, sweep and fragment paths pinned
+// to shipped files, and at most 16 draws per sweep section so that one input
+// costs milliseconds): the tune spec, whose base must be a valid scenario.
+std::string check_tune_bytes(const std::uint8_t* data, std::size_t size);
 // The bytes as --set assignments, one per line (at most 16), on scenarios/paper_straight.json.
 std::string check_override_bytes(const std::uint8_t* data, std::size_t size);
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes the input paths with libFuzzer: builds fuzz/ with clang-14
 # (-fsanitize=fuzzer,address,undefined) in build-fuzz/, then runs each harness
-# (scenario loader + build_scenario, sweep loader, --set overrides) for
+# (scenario loader + build_scenario, sweep loader, tune-file loader, --set overrides) for
 # FUZZ_SECONDS seconds (default 60), seeded from scenarios/, sweeps/,
 # fuzz/corpus/ and fuzz/regressions/ with the dictionary fuzz/usvbench.dict.
 # Prints each harness's executions, exec/s and coverage; exits non-zero if any
@@ -16,16 +16,17 @@ command -v clang++-14 >/dev/null || { echo "fuzz.sh: needs clang-14 (bash script
 
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUSVBENCH_FUZZ=ON \
   -DUSVBENCH_BUILD_TESTS=OFF -DUSVBENCH_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-fuzz -j2 --target fuzz_scenario fuzz_sweep fuzz_override
+cmake --build build-fuzz -j2 --target fuzz_scenario fuzz_sweep fuzz_tune fuzz_override
 
 status=0
-for h in scenario sweep override; do
+for h in scenario sweep tune override; do
   corpus=build-fuzz/corpus/$h
   artifacts=build-fuzz/artifacts/$h
   mkdir -p "$corpus" "$artifacts"
   case $h in
     scenario) seeds=(scenarios fuzz/regressions/scenario) ;;
     sweep) seeds=(sweeps fuzz/regressions/sweep) ;;
+    tune) seeds=(tuning fuzz/regressions/tune) ;;
     override) seeds=(fuzz/corpus/override fuzz/regressions/override) ;;
   esac
   log=build-fuzz/fuzz_$h.log

@@ -39,6 +39,11 @@ TEST(FuzzRegressions, SweepInputs) {
   EXPECT_GT(replay(test::source_path("sweeps"), fuzz::check_sweep_bytes), 0);
 }
 
+TEST(FuzzRegressions, TuneInputs) {
+  EXPECT_GT(replay(test::source_path("fuzz/regressions/tune"), fuzz::check_tune_bytes), 0);
+  EXPECT_GT(replay(test::source_path("tuning"), fuzz::check_tune_bytes), 0);
+}
+
 TEST(FuzzRegressions, OverrideInputs) {
   EXPECT_GT(replay(test::source_path("fuzz/regressions/override"), fuzz::check_override_bytes), 0);
   EXPECT_GT(replay(test::source_path("fuzz/corpus/override"), fuzz::check_override_bytes), 0);
