@@ -30,11 +30,12 @@ BinnNtsm::BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::s
   mode_ = p_.derivatives == "exact" ? DerivativeMode::exact
         : p_.derivatives == "filtered" ? DerivativeMode::filtered : DerivativeMode::binn;
   steady_init_ = p_.binn_init == "steady";
-  surge_exp_ = static_cast<double>(p_.p1) / p_.q1;
-  surge_reach_exp_ = 2.0 - surge_exp_;
+  // validate(): p, q odd positive with 1 < p/q < 2, so 2q - p > 0.
+  surge_pow_ = Power(p_.p1, p_.q1);
+  surge_reach_pow_ = Power(2 * p_.q1 - p_.p1, p_.q1);
   surge_reach_coef_ = p_.q1 / (p_.beta1 * p_.p1);  // eq. 31: (1/beta1)(q1/p1)
-  yaw_exp_ = static_cast<double>(p_.p2) / p_.q2;
-  yaw_reach_exp_ = 2.0 - yaw_exp_;
+  yaw_pow_ = Power(p_.p2, p_.q2);
+  yaw_reach_pow_ = Power(2 * p_.q2 - p_.p2, p_.q2);
   yaw_reach_coef_ = p_.eq42_coefficient == "paper" ? p_.beta2 * p_.q2 / p_.p2    // eq. 42 as printed
                                                    : p_.q2 / (p_.beta2 * p_.p2);  // docs/mathematics.md section 5
 }
@@ -84,16 +85,18 @@ Vec3 BinnNtsm::compute(double, const VesselState& x, const RefPoint& ref, const 
 
   // Surge, eq. 27 and 31 (alpha_u' := Xu' unless exact).
   const double alpha_u_dot = mode_ == DerivativeMode::exact ? w.alpha_u_dot : Xu_dot;
-  const double s1 = xc[0] + p_.beta1 * sig(ue, surge_exp_);
-  const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - m11 * surge_reach_coef_ * sig(ue, surge_reach_exp_) -
+  const SigPair su = sig_pair(ue, surge_pow_, surge_reach_pow_);  // sig^(p1/q1), sig^(2 - p1/q1)
+  const double s1 = xc[0] + p_.beta1 * su.first;
+  const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - m11 * surge_reach_coef_ * su.second -
                        p_.lambda1 * sat(s1, p_.sat_delta) - dh.tau_d_hat[0];
 
   // Yaw, eq. 36-43 (omega' := Xv' unless exact).
   const YawChannel y = yaw_channel(model_, x, w, dh, tau_u, p_.b_min);
-  const double s2 = ve + p_.beta2 * sig(y.ve_dot, yaw_exp_);
+  const SigPair sy = sig_pair(y.ve_dot, yaw_pow_, yaw_reach_pow_);
+  const double s2 = ve + p_.beta2 * sy.first;
   const double omega_dot = mode_ == DerivativeMode::exact ? omega_rate(law_, x, ref, w, y.u_dot, y.v_dot) : Xv_dot;
   const double h = yaw_h(y, model_, x, w, dh, alpha_u_dot, omega_dot,
-                         yaw_reach_coef_ * sig(y.ve_dot, yaw_reach_exp_));  // eq. 42
+                         yaw_reach_coef_ * sy.second);  // eq. 42
   const double tau_r = -h / y.b - p_.lambda2 * sat(s2, p_.sat_delta) - dh.tau_d_hat[2];  // eq. 43
 
   fill_diagnostics(diag, w, ue, ve, s1, s2, y.guarded);

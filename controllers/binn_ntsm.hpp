@@ -6,6 +6,7 @@
 
 #include "controllers/controller.hpp"
 #include "controllers/virtual_control.hpp"
+#include "core/power.hpp"
 
 namespace usv {
 
@@ -67,10 +68,12 @@ class BinnNtsm final : public Controller {
   VirtualLawGains law_;
   DerivativeMode mode_;
   bool steady_init_;  // binn_init "steady"
-  // Fixed at construction: p/q of the surfaces (eq. 27, 36), the exponents 2 - p/q
-  // of the reaching terms and their coefficients (eq. 31: q1/(beta1 p1); eq. 42).
-  double surge_exp_, surge_reach_exp_, surge_reach_coef_;
-  double yaw_exp_, yaw_reach_exp_, yaw_reach_coef_;
+  // Fixed at construction: the powers p/q of the surfaces (eq. 27, 36) and 2 - p/q
+  // = (2q - p)/q of the reaching terms, as exact rationals (both from one cbrt
+  // for q = 3, core/power.hpp), and the reaching coefficients (eq. 31:
+  // q1/(beta1 p1); eq. 42).
+  Power surge_pow_, surge_reach_pow_, yaw_pow_, yaw_reach_pow_;
+  double surge_reach_coef_, yaw_reach_coef_;
 };
 
 }  // namespace usv

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "controllers/guidance.hpp"
+#include "core/math.hpp"
 #include "core/types.hpp"
 
 namespace usv {
@@ -60,8 +61,9 @@ void eq38_brackets(const T& xe, const T& ye, const T& xe_dot, const T& ye_dot, c
 inline VirtualLaw virtual_law(const VirtualLawGains& p, const VesselState& x, const RefPoint& ref) {
   VirtualLaw w;
   const double psi = x.eta[2], u = x.nu[0], v = x.nu[1], r = x.nu[2];
-  w.c = std::cos(psi);
-  w.s = std::sin(psi);
+  const CosSin cs = heading_cos_sin(psi);  // shared with the plant and observer of this stage
+  w.c = cs.c;
+  w.s = cs.s;
   w.xe = x.eta[0] - ref.xd;
   w.ye = x.eta[1] - ref.yd;
   w.xe_dot = u * w.c - v * w.s - ref.xd1;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace usv {
 
@@ -42,6 +44,30 @@ inline double shunting_steady_state(double A, double B, double D, double in) {
   const double f = std::max(in, 0.0);
   const double g = std::max(-in, 0.0);
   return (B * f - D * g) / (A + f + g);
+}
+
+// cos(psi) and sin(psi) of a heading, memoised per thread on the bits of psi.
+// In one closed-loop stage the plant, the virtual law and the observer all
+// rotate by the same measured heading: the first asks libm (one sincos), the
+// others get the same two doubles back. Bit for bit std::cos(psi), std::sin(psi);
+// allocation-free and thread-safe (one memo per thread, constant-initialised).
+struct CosSin {
+  double c = 1.0, s = 0.0;
+};
+inline CosSin heading_cos_sin(double psi) {
+  struct Memo {
+    std::uint64_t bits;
+    CosSin cs;
+  };
+  // The bits of psi = 0.0 with its exact cos and sin: a valid entry from the start.
+  static thread_local Memo memo{0, CosSin{1.0, 0.0}};
+  std::uint64_t bits;
+  std::memcpy(&bits, &psi, sizeof bits);
+  if (bits != memo.bits) {
+    memo.bits = bits;
+    memo.cs = CosSin{std::cos(psi), std::sin(psi)};
+  }
+  return memo.cs;
 }
 
 inline bool is_odd_positive(int n) { return n > 0 && n % 2 == 1; }

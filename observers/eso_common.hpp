@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "core/math.hpp"
 #include "core/types.hpp"
 #include "plants/vessel.hpp"
 
@@ -19,7 +20,8 @@ constexpr int kStateSize = 9;
 // z1^(0) = eta(0), z2^(0) = J(psi0) nu(0) (or 0 with `zero_velocity`), z3^(0) = 0
 // (docs/mathematics.md section 4; the paper is silent).
 inline void init_state(const VesselState& x0, bool zero_velocity, double* xo) {
-  const double c = std::cos(x0.eta[2]), s = std::sin(x0.eta[2]);
+  const CosSin cs = heading_cos_sin(x0.eta[2]);
+  const double c = cs.c, s = cs.s;
   for (int i = 0; i < 3; ++i) xo[i] = x0.eta[i];
   xo[3] = zero_velocity ? 0.0 : c * x0.nu[0] - s * x0.nu[1];
   xo[4] = zero_velocity ? 0.0 : s * x0.nu[0] + c * x0.nu[1];
@@ -69,7 +71,8 @@ inline void tau_d_hat(const VesselParams& m, double r, double c, double s, const
 
 // The input term of z2^': F2 tau = J M^-1 tau.
 inline void add_input(const VesselParams& m, const VesselState& x, const Vec3& tau, double* xo_dot) {
-  const double c = std::cos(x.eta[2]), s = std::sin(x.eta[2]);
+  const CosSin cs = heading_cos_sin(x.eta[2]);  // the heading of evaluate(): memoised
+  const double c = cs.c, s = cs.s;
   const double a0 = tau[0] / m.m11, a1 = tau[1] / m.m22;
   xo_dot[3] += c * a0 - s * a1;
   xo_dot[4] += s * a0 + c * a1;
@@ -78,7 +81,8 @@ inline void add_input(const VesselParams& m, const VesselState& x, const Vec3& t
 
 // eta^ = z1^, nu^ = J^T z2^.
 inline void state_estimate(const VesselState& x, const double* xo, Vec3& eta_hat, Vec3& nu_hat) {
-  const double c = std::cos(x.eta[2]), s = std::sin(x.eta[2]);
+  const CosSin cs = heading_cos_sin(x.eta[2]);
+  const double c = cs.c, s = cs.s;
   eta_hat = {xo[0], xo[1], xo[2]};
   nu_hat = {c * xo[3] + s * xo[4], -s * xo[3] + c * xo[4], xo[5]};
 }

@@ -27,7 +27,8 @@ void Leso::init_state(const VesselState& x0, double* xo) const { eso::init_state
 
 void Leso::evaluate(double, const VesselState& x, const double* xo, DisturbanceEstimate& est,
                     double* xo_dot) const {
-  const double c = std::cos(x.eta[2]), s = std::sin(x.eta[2]);
+  const CosSin cs = heading_cos_sin(x.eta[2]);  // shared with the plant and controller of this stage
+  const double c = cs.c, s = cs.s;
   double e1[3], z3_dot[3];
   for (int i = 0; i < 3; ++i) {
     e1[i] = x.eta[i] - xo[i];

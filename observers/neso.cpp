@@ -27,6 +27,8 @@ Neso::Neso(const NesoParams& p, const VesselParams& nominal)
   for (int i = 0; i < 3; ++i) {
     lin2_[i] = std::pow(p_.fal_delta, 1.0 - p_.alpha2[i]);
     lin3_[i] = std::pow(p_.fal_delta, 1.0 - p_.alpha3[i]);
+    pow2_[i] = Power(p_.alpha2[i]);
+    pow3_[i] = Power(p_.alpha3[i]);
   }
 }
 
@@ -36,7 +38,8 @@ void Neso::init_state(const VesselState& x0, double* xo) const {
 
 void Neso::evaluate(double, const VesselState& x, const double* xo, DisturbanceEstimate& est,
                     double* xo_dot) const {
-  const double c = std::cos(x.eta[2]), s = std::sin(x.eta[2]);
+  const CosSin cs = heading_cos_sin(x.eta[2]);  // shared with the plant and controller of this stage
+  const double c = cs.c, s = cs.s;
 
   // fal (eq. 18) with its linear-branch divisor precomputed.
   const double delta = p_.fal_delta;
@@ -44,8 +47,8 @@ void Neso::evaluate(double, const VesselState& x, const double* xo, DisturbanceE
   for (int i = 0; i < 3; ++i) {
     e1[i] = x.eta[i] - xo[i];
     const bool linear = std::fabs(e1[i]) <= delta;
-    chi2[i] = linear ? e1[i] / lin2_[i] : sig(e1[i], p_.alpha2[i]);
-    const double chi3 = linear ? e1[i] / lin3_[i] : sig(e1[i], p_.alpha3[i]);
+    chi2[i] = linear ? e1[i] / lin2_[i] : sig(e1[i], pow2_[i]);
+    const double chi3 = linear ? e1[i] / lin3_[i] : sig(e1[i], pow3_[i]);
     z3_dot[i] = p_.gamma3[i] * chi3;  // eq. 17
   }
   double F1[3];

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "core/power.hpp"
 #include "observers/observer.hpp"
 
 namespace usv {
@@ -46,6 +47,8 @@ class Neso final : public Observer {
   VesselParams m_;
   bool paper_form_;
   Vec3 lin2_, lin3_;  // fal's linear-branch divisors delta^(1 - alpha), eq. 18
+  // fal's powers |e|^alpha2, |e|^alpha3 (sqrt for 1/2, std::pow for 0.3; core/power.hpp).
+  Power pow2_[3], pow3_[3];
 };
 
 }  // namespace usv

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "core/math.hpp"
 #include "core/params.hpp"
 #include "core/types.hpp"
 
@@ -34,7 +35,8 @@ struct VesselParams {
 
 // J(psi), the planar rotation of eq. 1.
 inline Mat3 rotation(double psi) {
-  const double c = std::cos(psi), s = std::sin(psi);
+  const CosSin cs = heading_cos_sin(psi);
+  const double c = cs.c, s = cs.s;
   Mat3 J;
   J << c, -s, 0, s, c, 0, 0, 0, 1;
   return J;
@@ -84,7 +86,8 @@ class Vessel {
                   Vec3& nu_dot) const {
     const double psi = s.eta[2];
     const double u = s.nu[0], v = s.nu[1], r = s.nu[2];
-    const double c = std::cos(psi), sn = std::sin(psi);
+    const CosSin cs = heading_cos_sin(psi);  // shared with the controller and observer of this stage
+    const double c = cs.c, sn = cs.s;
     eta_dot[0] = u * c - v * sn;
     eta_dot[1] = u * sn + v * c;
     eta_dot[2] = r;
