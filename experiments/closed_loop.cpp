@@ -20,9 +20,26 @@ StateVec ClosedLoop::initial_state() const {
   return x;
 }
 
+TimeInputs ClosedLoop::time_inputs(double t) const {
+  TimeInputs in;
+  in.t = t;
+  in.ref = s_.reference->eval(t);
+  in.tau_d = s_.disturbance->eval(t);
+  return in;
+}
+
 Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
+  TimeInputs in;  // the disturbance only for the record: the control law never reads it
+  in.t = t;
+  in.ref = s_.reference->eval(t);
+  if (rec) in.tau_d = s_.disturbance->eval(t);
+  return control(in, x, dx, rec, info);
+}
+
+Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
+  const double t = in.t;
   const VesselState vs = vessel_state(x);
-  const RefPoint ref = s_.reference->eval(t);
+  const RefPoint& ref = in.ref;
   DisturbanceEstimate est;
   const double* xo = x.data() + 6 + nc_;
   double* xo_dot = dx.data() + 6 + nc_;
@@ -49,7 +66,7 @@ Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec,
     rec->ref = ref;
     rec->tau = tau;
     rec->tau_cmd = tau_cmd;
-    rec->tau_d = s_.disturbance->eval(t);
+    rec->tau_d = in.tau_d;
     rec->tau_d_hat = est.tau_d_hat;
     rec->diag = diag;
     rec->saturated = vessel_.saturated(tau_cmd);
@@ -59,8 +76,16 @@ Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec,
 }
 
 void ClosedLoop::plant_derivative(double t, const StateVec& x, const Vec3& tau, StateVec& dx, StepInfo* info) const {
+  TimeInputs in;  // the plant reads the disturbance only
+  in.t = t;
+  in.tau_d = s_.disturbance->eval(t);
+  plant_derivative(in, x, tau, dx, info);
+}
+
+void ClosedLoop::plant_derivative(const TimeInputs& in, const StateVec& x, const Vec3& tau, StateVec& dx,
+                                  StepInfo* info) const {
   const VesselState vs = vessel_state(x);
-  const Vec3 tau_d = s_.disturbance->eval(t);
+  const Vec3& tau_d = in.tau_d;
   Vec3 eta_dot, nu_dot;
   vessel_.derivative(vs, tau, tau_d, eta_dot, nu_dot);
   dx.segment<3>(0) = eta_dot;
@@ -72,8 +97,12 @@ void ClosedLoop::plant_derivative(double t, const StateVec& x, const Vec3& tau, 
 }
 
 void ClosedLoop::derivative(double t, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
-  const Vec3 tau = control(t, x, dx, rec, info);
-  plant_derivative(t, x, tau, dx, info);
+  derivative(time_inputs(t), x, dx, rec, info);
+}
+
+void ClosedLoop::derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
+  const Vec3 tau = control(in, x, dx, rec, info);
+  plant_derivative(in, x, tau, dx, info);
 }
 
 }  // namespace usv

@@ -3,10 +3,22 @@
 // (as Simulink does). Immutable; derivative() allocates nothing.
 #pragma once
 
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
 #include "core/sample.hpp"
 #include "experiments/scenario.hpp"
 
 namespace usv {
+
+// What the closed loop reads from time alone: the reference and the true
+// disturbance at t.
+struct TimeInputs {
+  double t = std::numeric_limits<double>::quiet_NaN();
+  RefPoint ref;
+  Vec3 tau_d = Vec3::Zero();
+};
 
 class ClosedLoop {
  public:
@@ -20,13 +32,22 @@ class ClosedLoop {
   // `rec`, when given, receives the outputs at (t, x); `info` the light node
   // record (per-step checks and what the metrics accumulate).
   void derivative(double t, const StateVec& x, StateVec& dx, Sample* rec = nullptr, StepInfo* info = nullptr) const;
+  // The same with the time inputs given (in = time_inputs(t), e.g. from a TimeInputCache).
+  void derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec = nullptr,
+                  StepInfo* info = nullptr) const;
+  TimeInputs time_inputs(double t) const;
 
   // Sampled-data pieces: the controller/observer evaluated at a sample instant
   // (their state derivatives written into dx), and the vessel alone under a held input.
   Vec3 control(double t, const StateVec& x, StateVec& dx, Sample* rec = nullptr, StepInfo* info = nullptr) const;
+  // With the time inputs given: reads in.ref, and in.tau_d for `rec` only.
+  Vec3 control(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec = nullptr,
+               StepInfo* info = nullptr) const;
   // With `info`, also fills its tau_d and tau_d_lumped (from the nu' computed here).
   void plant_derivative(double t, const StateVec& x, const Vec3& tau_applied, StateVec& dx,
                         StepInfo* info = nullptr) const;
+  void plant_derivative(const TimeInputs& in, const StateVec& x, const Vec3& tau_applied, StateVec& dx,
+                        StepInfo* info = nullptr) const;  // reads in.tau_d
 
   const Scenario& scenario() const { return s_; }
 
@@ -34,6 +55,31 @@ class ClosedLoop {
   Scenario s_;  // a copy: shares the immutable plug-ins, so the loop outlives its argument
   Vessel vessel_;
   int nc_, no_, n_;
+};
+
+// The time inputs of the latest distinct time, for one run (one thread): RK4's
+// two mid stages share t + h/2, and its last stage is the next node, so a step
+// evaluates the reference and the disturbance twice instead of four times.
+// Keyed on the bits of t: a hit returns exactly what time_inputs(t) would.
+class TimeInputCache {
+ public:
+  explicit TimeInputCache(const ClosedLoop& loop) : loop_(loop) {}
+  const TimeInputs& at(double t) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &t, sizeof bits);
+    if (!valid_ || bits != bits_) {
+      in_ = loop_.time_inputs(t);
+      bits_ = bits;
+      valid_ = true;
+    }
+    return in_;
+  }
+
+ private:
+  const ClosedLoop& loop_;
+  TimeInputs in_;
+  std::uint64_t bits_ = 0;
+  bool valid_ = false;
 };
 
 inline VesselState vessel_state(const StateVec& x) {

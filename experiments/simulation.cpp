@@ -39,7 +39,7 @@ void mark_diverged(RunStatus& st, double t, std::string why) {
 // evaluation at a node, and the output sample at a dense-output instant.
 class LoopModel : public OdeSystem {
  public:
-  explicit LoopModel(const ClosedLoop& loop) : loop_(loop), scratch_(loop.size()) {}
+  explicit LoopModel(const ClosedLoop& loop) : loop_(loop), scratch_(loop.size()), inputs_(loop) {}
   // At the node (t, x): f = the derivative the next step starts from, info = the
   // node record, rec (if given) = the output sample there. `last`: no step follows.
   virtual void node(double t, const StateVec& x, StateVec& f, StepInfo& info, Sample* rec, bool last) = 0;
@@ -48,15 +48,18 @@ class LoopModel : public OdeSystem {
  protected:
   const ClosedLoop& loop_;
   mutable StateVec scratch_;
+  mutable TimeInputCache inputs_;  // the reference and disturbance of the latest stage time
 };
 
 // Continuous time: controller and observer in every stage.
 class ContinuousModel final : public LoopModel {
  public:
   using LoopModel::LoopModel;
-  void derivative(double t, const StateVec& x, StateVec& dx) const override { loop_.derivative(t, x, dx); }
+  void derivative(double t, const StateVec& x, StateVec& dx) const override {
+    loop_.derivative(inputs_.at(t), x, dx);
+  }
   void node(double t, const StateVec& x, StateVec& f, StepInfo& info, Sample* rec, bool) override {
-    loop_.derivative(t, x, f, rec, &info);
+    loop_.derivative(inputs_.at(t), x, f, rec, &info);
   }
   void output(double t, const StateVec& x, Sample& rec) const override { loop_.derivative(t, x, scratch_, &rec); }
 };
@@ -69,7 +72,7 @@ class SampledModel final : public LoopModel {
  public:
   using LoopModel::LoopModel;
   void derivative(double t, const StateVec& x, StateVec& dx) const override {
-    loop_.plant_derivative(t, x, tau_held_, dx);
+    loop_.plant_derivative(inputs_.at(t), x, tau_held_, dx);
     dx.tail(dx.size() - 6).setZero();
   }
   void node(double t, const StateVec& x, StateVec& f, StepInfo& info, Sample* rec, bool last) override {

@@ -23,17 +23,28 @@ struct Rk4Workspace {
 
 // Advances x from t to t + h given k1 = f(t, x) (the caller evaluates the first
 // stage itself, so that it can record outputs from it).
-// The same step written into `out` (which may be x itself).
+// The same step written into `out` (which may be x itself). The last stage is
+// evaluated at t_end, the time of the node the step ends at: t + h up to the
+// rounding of the caller's grid (a grid n dt gives t_end = (n + 1) dt, which
+// need not equal n dt + dt in the last bit), so that the next step's first
+// stage is at the same time and time-only inputs can be reused.
+template <class F, class Vec>
+void rk4_step_to(F&& f, double t, double h, double t_end, const Vec& x, const Vec& k1, Rk4Workspace<Vec>& w,
+                 Vec& out) {
+  const double h2 = 0.5 * h;
+  const double tm = t + h2;
+  w.tmp = x + h2 * k1;
+  f(tm, w.tmp, w.k2);
+  w.tmp = x + h2 * w.k2;
+  f(tm, w.tmp, w.k3);
+  w.tmp = x + h * w.k3;
+  f(t_end, w.tmp, w.k4);
+  out = x + (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
+}
+
 template <class F, class Vec>
 void rk4_step_to(F&& f, double t, double h, const Vec& x, const Vec& k1, Rk4Workspace<Vec>& w, Vec& out) {
-  const double h2 = 0.5 * h;
-  w.tmp = x + h2 * k1;
-  f(t + h2, w.tmp, w.k2);
-  w.tmp = x + h2 * w.k2;
-  f(t + h2, w.tmp, w.k3);
-  w.tmp = x + h * w.k3;
-  f(t + h, w.tmp, w.k4);
-  out = x + (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
+  rk4_step_to(f, t, h, t + h, x, k1, w, out);
 }
 
 template <class F, class Vec>
@@ -60,8 +71,8 @@ class Rk4Stepper final : public Stepper {
     const double t = time(n_);
     const OdeSystem& f = *f_;
     // Into the other buffer: the step's start stays available without a copy.
-    rk4_step_to([&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); }, t, dt_, x_[cur_], f0,
-                ws_, x_[1 - cur_]);
+    rk4_step_to([&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); }, t, dt_, time(n_ + 1),
+                x_[cur_], f0, ws_, x_[1 - cur_]);
     cur_ = 1 - cur_;
     ++n_;
     return StepResult{true, t, time(n_), {}};
