@@ -10,8 +10,42 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace usv {
+
+// cbrt(x) for finite x > 0 of normal magnitude, std::cbrt otherwise (0,
+// subnormals, inf, NaN: not on the hot path). glibc's cbrt costs ~130
+// instructions with its frexp/ldexp calls; this is the classic fdlibm/FreeBSD
+// scheme (~40, no calls): a 5-bit guess from the exponent bits, a polynomial
+// to 23 bits, a rounding to 23 bits, and one Newton step to 53 bits with an
+// error below 0.667 ulp (tests/power_test.cpp checks it against std::cbrt and
+// long double powl).
+inline double cbrt_positive(double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const std::uint32_t hx = static_cast<std::uint32_t>(bits >> 32);
+  if (hx < 0x00100000u || hx >= 0x7ff00000u) return std::cbrt(x);  // 0, subnormal, inf, NaN or negative
+  constexpr std::uint32_t B1 = 715094163;  // (1023 - 1023/3 - 0.03306235651) 2^20
+  std::uint64_t tb = static_cast<std::uint64_t>(hx / 3 + B1) << 32;
+  double t;
+  std::memcpy(&t, &tb, sizeof t);
+  // |1/cbrt(x) - p(x)| < 2^-23.5
+  constexpr double P0 = 1.87595182427177009643, P1 = -1.88497979543377169875, P2 = 1.621429720105354466140,
+                   P3 = -0.758397934778766047437, P4 = 0.145996192886612446982;
+  double r = (t * t) * (t / x);
+  t = t * ((P0 + r * (P1 + r * P2)) + ((r * r) * r) * (P3 + r * P4));
+  // Round t away from zero to 23 bits: t*t is then exact.
+  std::memcpy(&tb, &t, sizeof tb);
+  tb = (tb + 0x80000000u) & 0xffffffffc0000000ull;
+  std::memcpy(&t, &tb, sizeof t);
+  const double s = t * t;
+  r = x / s;
+  const double w = t + t;
+  r = (r - t) / (w + r);
+  return t + t * r;
+}
 
 class Power {
  public:
@@ -43,38 +77,47 @@ class Power {
   double root(double x) const {
     switch (q_) {
       case 2: return std::sqrt(x);
-      case 3: return std::cbrt(x);
+      case 3: return cbrt_positive(x);
       case 4: return std::sqrt(std::sqrt(x));
       default: return x;
     }
   }
-  // x^a given r = root(x).
+  // x^a given r = root(x): one switch on the form chosen at construction.
   double from_root(double x, double r) const {
-    if (q_ == 0) return std::pow(x, a_);
-    double y;
-    switch (rem_) {
-      case 0: y = 1.0; break;
-      case 1: y = r; break;
-      case 2: y = r * r; break;
-      default: y = r * r * r; break;
+    switch (form_) {
+      case 0: return 1.0;
+      case 1: return r;
+      case 2: return r * r;
+      case 3: return r * r * r;
+      case 4: return x;
+      case 5: return x * r;
+      case 6: return x * (r * r);
+      case 7: return x * (r * r * r);
+      case kPow: return std::pow(x, a_);
+      default: {  // x^whole r^rem, whole >= 2
+        double y = rem_ == 0 ? 1.0 : rem_ == 1 ? r : rem_ == 2 ? r * r : r * r * r;
+        for (int i = 0; i < whole_; ++i) y *= x;
+        return y;
+      }
     }
-    for (int i = 0; i < whole_; ++i) y *= x;
-    return y;
   }
   double operator()(double x) const { return from_root(x, root(x)); }
 
  private:
   static constexpr int kMaxDen = 4, kMaxNum = 4;  // a <= 4
   static int gcd(int a, int b) { return b == 0 ? a : gcd(b, a % b); }
+  static constexpr int kPow = 9, kGeneral = 8;
   void set(int n, int q) {
     q_ = q;
     whole_ = n / q;
     rem_ = n % q;
+    form_ = whole_ <= 1 ? 4 * whole_ + rem_ : kGeneral;
   }
   double a_;
   int q_ = 0;      // 0: std::pow
   int whole_ = 0;  // n div q
   int rem_ = 0;    // n mod q
+  int form_ = kPow;  // 4 whole + rem for whole <= 1 (1, r, r^2, r^3, x, x r, x r^2, x r^3), kGeneral, kPow
 };
 
 // sig^a(x) = sign(x)|x|^a with the power p (core/math.hpp's sig with p's exponent).

@@ -23,7 +23,42 @@ double SinusoidChannel::rate(double t) const {
   return scale * sum;
 }
 
-Vec3 SinusoidsDisturbance::eval(double t) const { return {ch_[0].eval(t), ch_[1].eval(t), ch_[2].eval(t)}; }
+SinusoidsDisturbance::SinusoidsDisturbance(std::array<SinusoidChannel, 3> ch) : ch_(std::move(ch)) {
+  for (int c = 0; c < 3; ++c)
+    for (const auto& k : ch_[c].terms) {
+      std::size_t a = 0;
+      while (a < angles_.size() && !(angles_[a].omega == k.omega && angles_[a].phase == k.phase)) ++a;
+      if (a == angles_.size()) angles_.push_back({k.omega, k.phase, false, false});
+      (k.cosine ? angles_[a].need_cos : angles_[a].need_sin) = true;
+      terms_[c].push_back({k.amplitude, static_cast<int>(a), k.cosine});
+    }
+}
+
+// The same sums as SinusoidChannel::eval, term by term in the same order, with
+// each distinct angle's sin and cos computed once (bit for bit the same values:
+// glibc's sincos is its sin and cos).
+Vec3 SinusoidsDisturbance::eval(double t) const {
+  if (angles_.size() > kMaxAngles) return {ch_[0].eval(t), ch_[1].eval(t), ch_[2].eval(t)};
+  double sn[kMaxAngles], cs[kMaxAngles];
+  for (std::size_t a = 0; a < angles_.size(); ++a) {
+    const Angle& g = angles_[a];
+    const double th = g.omega * t + g.phase;
+    if (g.need_sin && g.need_cos) {
+      ::sincos(th, &sn[a], &cs[a]);  // glibc (g++ defines _GNU_SOURCE): one call for both
+    } else if (g.need_sin) {
+      sn[a] = std::sin(th);
+    } else {
+      cs[a] = std::cos(th);
+    }
+  }
+  Vec3 out;
+  for (int c = 0; c < 3; ++c) {
+    double sum = 0.0;
+    for (const TermRef& k : terms_[c]) sum += k.amplitude * (k.cosine ? cs[k.angle] : sn[k.angle]);
+    out[c] = ch_[c].bias + ch_[c].scale * sum;
+  }
+  return out;
+}
 Vec3 SinusoidsDisturbance::rate(double t) const { return {ch_[0].rate(t), ch_[1].rate(t), ch_[2].rate(t)}; }
 
 namespace {

@@ -29,7 +29,7 @@ struct SinusoidChannel {
 
 class SinusoidsDisturbance final : public Disturbance {
  public:
-  explicit SinusoidsDisturbance(std::array<SinusoidChannel, 3> ch) : ch_(std::move(ch)) {}
+  explicit SinusoidsDisturbance(std::array<SinusoidChannel, 3> ch);
   static std::unique_ptr<Disturbance> from_json(const json& j, const std::string& path);
   Vec3 eval(double t) const override;
   Vec3 rate(double t) const override;
@@ -37,6 +37,22 @@ class SinusoidsDisturbance final : public Disturbance {
 
  private:
   std::array<SinusoidChannel, 3> ch_;
+  // eval(): the distinct angles omega t + phase over all terms (the paper's
+  // eq. 49 has sin 0.5t in tau_dr and cos 0.5t in tau_du: one sincos for both),
+  // each with the functions some term needs; terms_[c] indexes them. Built once;
+  // up to kMaxAngles angles, beyond which eval() falls back to term by term.
+  struct Angle {
+    double omega, phase;
+    bool need_sin, need_cos;
+  };
+  struct TermRef {
+    double amplitude;
+    int angle;
+    bool cosine;
+  };
+  static constexpr std::size_t kMaxAngles = 16;
+  std::vector<Angle> angles_;
+  std::array<std::vector<TermRef>, 3> terms_;
 };
 
 class NoDisturbance final : public Disturbance {

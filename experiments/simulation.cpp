@@ -3,7 +3,9 @@
 #include "core/interrupt.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "experiments/closed_loop.hpp"
@@ -18,6 +20,12 @@ using Clock = std::chrono::steady_clock;
 
 // NaN/Inf or a state beyond the sane bound. Returns the offending index or -1.
 int divergence_index(const StateVec& x, double bound) {
+  // Fast path, once per step: |x_i| <= min(bound, DBL_MAX) is false exactly for
+  // NaN, inf and beyond-bound entries.
+  const double lim = std::min(bound, std::numeric_limits<double>::max());
+  bool ok = true;
+  for (int i = 0; i < x.size(); ++i) ok &= std::fabs(x[i]) <= lim;
+  if (ok) return -1;
   for (int i = 0; i < x.size(); ++i)
     if (!std::isfinite(x[i]) || std::fabs(x[i]) > bound) return i;
   return -1;
