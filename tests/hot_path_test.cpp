@@ -1,0 +1,214 @@
+// The independent ground of the hot path's speed tricks (issue 11, "a leaner
+// hot path"): each fast form is checked against the plain computation it
+// replaces, or against long double where the plain form itself rounds.
+//  - core/power.hpp: Power's sqrt/cbrt forms of |x|^a within a few ulp of the
+//    exact power (powl), std::pow bit for bit where it falls back to it;
+//    cbrt_positive within 1 ulp of cbrtl; sig(x, Power) and sig_pair.
+//  - core/math.hpp: heading_cos_sin is std::cos/std::sin bit for bit whatever
+//    the memo held before.
+//  - SinusoidsDisturbance::eval (one sincos per distinct angle) equals the
+//    term-by-term channel sums bit for bit.
+//  - The closed-loop derivative through TimeInputCache and the heading memo
+//    equals the plain ClosedLoop::derivative(t, ...) bit for bit at recorded
+//    states, whatever was evaluated before.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/math.hpp"
+#include "core/power.hpp"
+#include "disturbances/sinusoids.hpp"
+#include "experiments/bench_states.hpp"
+#include "experiments/closed_loop.hpp"
+
+namespace usv {
+namespace {
+
+std::int64_t ordered_bits(double x) {
+  std::int64_t i;
+  std::memcpy(&i, &x, sizeof i);
+  return i < 0 ? std::numeric_limits<std::int64_t>::min() - i : i;  // monotone in x
+}
+// Distance in units in the last place (0 for equal values, +0 and -0 included).
+std::int64_t ulp_distance(double a, double b) {
+  if (a == b) return 0;
+  const std::int64_t d = ordered_bits(a) - ordered_bits(b);
+  return d < 0 ? -d : d;
+}
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Inputs from 0 over subnormals, tiny, moderate and huge magnitudes to DBL_MAX.
+std::vector<double> sweep_inputs() {
+  std::vector<double> xs = {0.0, std::numeric_limits<double>::denorm_min(), 1e-310,
+                            std::numeric_limits<double>::min(), 1e-300, 1e-12, 1e-6, 0.01, 0.1, 0.5, 1.0,
+                            2.0, 3.0, 8.0, 27.0, 1e3, 1e12, 1e100, 1e300, std::numeric_limits<double>::max()};
+  std::mt19937_64 g(11);
+  std::uniform_real_distribution<double> e(-1020, 1020), m(1, 2);
+  for (int i = 0; i < 20000; ++i) xs.push_back(std::exp2(e(g)) * m(g));
+  std::uniform_real_distribution<double> mid(-20, 20);  // the magnitudes a run visits
+  for (int i = 0; i < 20000; ++i) xs.push_back(std::exp2(mid(g)) * m(g));
+  return xs;
+}
+
+TEST(HotPathPower, CbrtPositiveIsWithinOneUlpOfLongDoubleCbrtAndStdCbrtAtSpecialValues) {
+  for (double x : sweep_inputs()) {
+    const double exact = static_cast<double>(cbrtl(static_cast<long double>(x)));
+    // Subnormals (and 0) go to glibc's cbrt, itself a few ulp from the exact root.
+    EXPECT_LE(ulp_distance(cbrt_positive(x), exact), x >= std::numeric_limits<double>::min() ? 1 : 4) << "x=" << x;
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double x : {0.0, -0.0, inf, -8.0, 1e-310})
+    EXPECT_TRUE(same_bits(cbrt_positive(x), std::cbrt(x))) << "x=" << x;
+  EXPECT_TRUE(std::isnan(cbrt_positive(std::numeric_limits<double>::quiet_NaN())));
+}
+
+TEST(HotPathPower, RationalFormsAreWithinFourUlpOfTheExactPowerOverZeroTinyAndHugeInputs) {
+  struct R {
+    int n, q;
+  };
+  // The exponents in use (5/3, 1/3 of the sliding surfaces; 1/2 of fal) and their neighbours.
+  for (R r : {R{1, 3}, R{2, 3}, R{4, 3}, R{5, 3}, R{7, 3}, R{1, 2}, R{3, 2}, R{5, 2}, R{1, 4}, R{3, 4}, R{5, 4},
+              R{1, 1}, R{2, 1}, R{3, 1}, R{0, 1}, R{10, 6}}) {
+    const Power p(r.n, r.q);
+    ASSERT_NE(p.denominator(), 0) << r.n << "/" << r.q;  // a fast form, not std::pow
+    const long double a = static_cast<long double>(r.n) / r.q;
+    for (double x : sweep_inputs()) {
+      const double exact = static_cast<double>(powl(static_cast<long double>(x), a));
+      EXPECT_LE(ulp_distance(p(x), exact), 4) << "x=" << x << " a=" << r.n << "/" << r.q;
+    }
+    EXPECT_EQ(p(0.0), r.n == 0 ? 1.0 : 0.0);  // std::pow(0, a): 0 for a > 0, 1 for a = 0
+    EXPECT_EQ(p(std::numeric_limits<double>::infinity()), r.n == 0 ? 1.0 : std::numeric_limits<double>::infinity());
+  }
+}
+
+// std::pow(x, a) with a = n/q rounded to double is itself off the exact power by
+// |ln x| |n/q - a| relative: the bound in ulp, plus 4 for the two roundings.
+std::int64_t pow_tolerance(double x, int n, int q) {
+  const long double da = std::fabs(static_cast<long double>(n) / q - static_cast<long double>(static_cast<double>(n) / q));
+  return 4 + static_cast<std::int64_t>(std::ceil(std::fabs(std::log(x)) * da / std::numeric_limits<double>::epsilon()));
+}
+
+TEST(HotPathPower, FastFormsAgreeWithStdPowUpToItsRoundedExponentAtTheMagnitudesARunVisits) {
+  struct R {
+    int n, q;
+  };
+  for (R r : {R{1, 3}, R{5, 3}, R{1, 2}, R{1, 4}, R{3, 2}, R{2, 1}}) {
+    const double a = static_cast<double>(r.n) / r.q;
+    const Power p(a);  // recognised from the double
+    EXPECT_NE(p.denominator(), 0) << a;
+    for (double x : {1e-12, 1e-9, 1e-6, 0.003, 0.01, 0.3, 1.0, 2.5, 17.0, 1e4, 1e5, 1e6})
+      EXPECT_LE(ulp_distance(p(x), std::pow(x, a)), pow_tolerance(x, r.n, r.q)) << "x=" << x << " a=" << a;
+  }
+}
+
+TEST(HotPathPower, OtherExponentsFallBackToStdPowBitForBit) {
+  // neso's 0.3, 0.2, 0.1, and 2 - 5/3 as a double (not exactly 1/3).
+  for (double a : {0.3, 0.2, 0.1, 2.0 - 5.0 / 3, 0.7, 1.1}) {
+    const Power p(a);
+    EXPECT_EQ(p.denominator(), 0) << a;
+    for (double x : sweep_inputs()) EXPECT_TRUE(same_bits(p(x), std::pow(x, a))) << "x=" << x << " a=" << a;
+  }
+  const Power large(7, 5);  // denominator beyond the fast forms
+  EXPECT_EQ(large.denominator(), 0);
+  EXPECT_TRUE(same_bits(large(2.0), std::pow(2.0, 7.0 / 5)));
+}
+
+TEST(HotPathPower, SigWithPowerIsOddZeroAtZeroAndAgreesWithSig) {
+  struct R {
+    int n, q;
+  };
+  for (R r : {R{1, 3}, R{5, 3}, R{1, 2}}) {
+    const double a = static_cast<double>(r.n) / r.q;
+    const Power p(a);
+    for (double x : {1e-12, 1e-3, 0.2, 1.0, 3.7, 1e5}) {
+      EXPECT_LE(ulp_distance(sig(x, p), sig(x, a)), pow_tolerance(x, r.n, r.q)) << "x=" << x << " a=" << a;
+      EXPECT_TRUE(same_bits(sig(-x, p), -sig(x, p)));
+    }
+    EXPECT_TRUE(same_bits(sig(0.0, p), 0.0));
+    EXPECT_TRUE(same_bits(sig(-0.0, p), 0.0));
+  }
+  const Power general(0.3);  // std::pow: sig bit for bit
+  for (double x : {-2.0, -1e-4, 0.0, 1e-4, 2.0}) EXPECT_TRUE(same_bits(sig(x, general), sig(x, 0.3)));
+}
+
+TEST(HotPathPower, SigPairEqualsTheTwoSigsBitForBitSharingTheRootOrNot) {
+  const Power a(5, 3), b(1, 3), c(0.3);
+  for (double x : {-40.0, -1.5, -1e-7, 0.0, 2e-9, 0.25, 1.0, 12.0}) {
+    const SigPair ab = sig_pair(x, a, b);  // one cbrt for both
+    EXPECT_TRUE(same_bits(ab.first, sig(x, a)));
+    EXPECT_TRUE(same_bits(ab.second, sig(x, b)));
+    const SigPair ac = sig_pair(x, a, c);  // different denominators
+    EXPECT_TRUE(same_bits(ac.first, sig(x, a)));
+    EXPECT_TRUE(same_bits(ac.second, sig(x, c)));
+  }
+}
+
+TEST(HotPathHeading, MemoisedCosSinIsStdCosSinBitForBitWhateverTheMemoHeld) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // Repeats (memo hits), changes (misses), the signed zeros and NaN.
+  for (double psi : {0.0, 0.3, 0.3, -0.0, 0.0, -2.5, 1e6, 1e6, 3.141592653589793, nan, 0.3, -0.0, -0.0}) {
+    const CosSin cs = heading_cos_sin(psi);
+    if (std::isnan(psi)) {
+      EXPECT_TRUE(std::isnan(cs.c) && std::isnan(cs.s));
+      continue;
+    }
+    EXPECT_TRUE(same_bits(cs.c, std::cos(psi))) << psi;
+    EXPECT_TRUE(same_bits(cs.s, std::sin(psi))) << psi;
+  }
+}
+
+TEST(HotPathDisturbance, SharedAngleSinusoidsEqualTheTermByTermChannelSumsBitForBit) {
+  // eq. 50 (paper_circle) plus a repeated angle within one channel, a phase and a bias.
+  std::array<SinusoidChannel, 3> ch;
+  ch[0].scale = 1e5;
+  ch[0].terms = {{1.0, 0.2, 0.0, false}, {1.0, 0.5, 0.0, true}, {0.5, 0.5, 0.0, false}};
+  ch[1].scale = 1e4;
+  ch[1].bias = 3.0;
+  ch[1].terms = {{1.0, 0.1, 0.0, false}, {1.0, 0.4, 0.7, true}};
+  ch[2].scale = 1e6;
+  ch[2].terms = {{1.0, 0.5, 0.0, false}, {1.0, 0.3, 0.0, true}, {2.0, 0.4, 0.7, false}};
+  const SinusoidsDisturbance d(ch);
+  for (int i = 0; i <= 4000; ++i) {
+    const double t = i * 0.0505;
+    const Vec3 v = d.eval(t);
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(v[c], ch[c].eval(t))) << "t=" << t << " channel " << c;
+  }
+}
+
+TEST(HotPathClosedLoop, CachedInputsAndMemoisedHeadingGiveThePlainDerivativeBitForBitAtRecordedStates) {
+  for (const char* name : {"paper_straight", "paper_circle"}) {
+    json j = paper_scenario_json(name);
+    j["simulation"]["t_final"] = 10.0;
+    const BenchLoop bl(j);
+    const ClosedLoop& loop = *bl.loop;
+    const RecordedStates rs = record_states(loop, 50);
+    ASSERT_GT(rs.size(), 10u) << name;
+    TimeInputCache cache(loop);
+    StateVec plain(loop.size()), cached(loop.size()), other(loop.size());
+    for (std::size_t i = 0; i < rs.size(); ++i) {
+      const double t = rs.t[i];
+      const StateVec& x = rs.x[i];
+      heading_cos_sin(x[2] + 1.0);  // the memo holds another heading
+      loop.derivative(t, x, plain);
+      // The cache filled at t by another state, the memo by this state's heading.
+      const StateVec& y = rs.x[(i + 1) % rs.size()];
+      loop.derivative(cache.at(t), y, other);
+      heading_cos_sin(x[2]);
+      loop.derivative(cache.at(t), x, cached);
+      for (int k = 0; k < loop.size(); ++k)
+        ASSERT_TRUE(same_bits(plain[k], cached[k])) << name << " t=" << t << " entry " << k;
+      const TimeInputs& in = cache.at(t);
+      const TimeInputs fresh = loop.time_inputs(t);
+      EXPECT_TRUE(same_bits(in.ref.xd, fresh.ref.xd) && same_bits(in.ref.yd2, fresh.ref.yd2));
+      for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(in.tau_d[c], fresh.tau_d[c]));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace usv
