@@ -5,8 +5,8 @@
 namespace usv {
 
 void LocalDistributor::run(long n, const Compute& compute, const Consume& consume) {
-  // The run engine's scheduling and error rules (lowest failing index rethrown).
-  run_tasks<std::string>(n, threads_, compute, [&consume](long i, const std::string& p) { consume(i, std::string(p)); });
+  // The run engine's scheduling and error rules (lowest failing index rethrown); no payload is kept.
+  for_each_task<std::string>(n, threads_, compute, [&consume](long i, std::string&& p) { consume(i, std::move(p)); });
 }
 
 std::vector<std::string> LocalDistributor::map_all(long n, const Compute& compute) {
