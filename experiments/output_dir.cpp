@@ -1,4 +1,5 @@
 #include "experiments/output_dir.hpp"
+#include "experiments/atomic_file.hpp"
 
 #include <cerrno>
 #include <csignal>
@@ -18,6 +19,8 @@ namespace usv {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr std::size_t kChunk = std::size_t{1} << 20;  // AtomicFileWriter's buffer
 
 void write_file(const std::string& path, const std::string& text) {
   std::FILE* f = open_for_writing(path);
@@ -136,6 +139,48 @@ int remove_stale_temporaries(const std::string& dir) {
     if (fs::remove(it->path(), e2)) ++removed;
   }
   return removed;
+}
+
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)), tmp_(temporary_name(path_)) {
+  slot_ = register_temporary(tmp_);
+  try {
+    f_ = open_for_writing(tmp_);
+  } catch (...) {
+    unregister_temporary(slot_);
+    throw;
+  }
+  buf_.reserve(kChunk);
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (committed_) return;
+  if (f_) std::fclose(f_);
+  ::unlink(tmp_.c_str());
+  unregister_temporary(slot_);
+}
+
+void AtomicFileWriter::flush_buffer() {
+  if (buf_.empty()) return;
+  write_all(f_, buf_, tmp_);
+  buf_.clear();
+}
+
+void AtomicFileWriter::write(std::string_view text) {
+  if (buf_.size() + text.size() > kChunk) flush_buffer();
+  if (text.size() >= kChunk) {
+    write_all(f_, text.data(), text.size(), tmp_);
+    return;
+  }
+  buf_.append(text);
+}
+
+void AtomicFileWriter::commit() {
+  flush_buffer();
+  close_file(f_, tmp_, true);
+  rename_checked(tmp_, path_);
+  committed_ = true;
+  unregister_temporary(slot_);
+  sync_dir(fs::path(path_).parent_path().string());
 }
 
 }  // namespace usv
