@@ -8,7 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
-#include <set>
+#include <string_view>
 #include <tuple>
 
 #include "analysis/sweep_report.hpp"
@@ -57,17 +57,13 @@ std::vector<std::string> draw_figures(const std::string& dir) {
   return figs;
 }
 
-// Writes runs.csv (sorted rows), summary, paired comparisons, figures and report; returns the diverged count.
-// Writes runs.csv, the summaries, figures and report; returns (diverged, invalid) over all configurations.
-std::pair<long, long> finalize(const std::string& dir, const Sweep& s, const std::vector<JournalRow>& rows,
-                               bool figures) {
-  write_file_atomic(dir + "/runs.csv", journal_text(s, rows));
-  std::vector<const RunRecord*> records;
-  records.reserve(rows.size());
-  for (const auto& r : rows) records.push_back(&r.record);
-  std::vector<std::string> names;
-  for (const auto& c : s.configs) names.push_back(c.name);
-  const SweepSummary sum = summarise_sweep(names, s.seed, s.bootstrap, records);
+// Writes runs.csv, the summaries, figures and report from the complete journal
+// of `dir` (passes over the file, memory bounded: journal.hpp); returns
+// (diverged, invalid) over all configurations.
+std::pair<long, long> finalize(const std::string& dir, const Sweep& s, const TaskSpace& ts, bool figures) {
+  const JournalIndex idx = index_journals({dir + "/" + kJournalFile}, s, ts);
+  write_sorted_rows(dir + "/runs.csv", s, idx);
+  const SweepSummary sum = summarise_journal(s, ts, idx, kSummaryBudgetBytes);
   write_file_atomic(dir + "/summary.json", summary_json(sum));
   write_file_atomic(dir + "/summary.csv", summary_csv(sum));
   write_file_atomic(dir + "/paired.json", paired_json(sum));
@@ -93,46 +89,44 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   const Shard shard{opt.shard_k, opt.shard_n};
   shard.validate();
   resolve_threads(opt.threads);  // bad --threads fails before anything is written
+  const TaskSpace ts = task_space(s, shard);
 
   // Under MPI only the writer (rank 0) touches the folder; the other ranks read
   // the journal it prepared, so that every rank derives the same task list.
+  // What is done is a bitmap; the tasks to run are numbered from it (no list).
   TaskDistributor& dist = task_distributor(opt.threads);
-  std::vector<JournalRow> rows;
-  if (dist.is_writer()) rows = open_journal(opt.out, s, shard, opt.resume);
+  DoneSet done;
+  if (dist.is_writer()) done = open_journal(opt.out, s, shard, opt.resume);
   dist.barrier();
-  if (!dist.is_writer()) rows = read_journal(opt.out + "/" + kJournalFile, s);
-  std::set<std::pair<long, std::size_t>> done;
-  for (const auto& r : rows) done.insert({r.record.run, r.record.config});
-  std::vector<std::pair<long, std::size_t>> todo;
-  long total = 0;
-  for (long i = 0; i < s.runs; ++i)
-    for (std::size_t c = 0; c < s.configs.size() && shard.holds(i); ++c) {
-      ++total;
-      if (!done.count({i, c})) todo.push_back({i, c});
-    }
-  const long limit = opt.max_tasks >= 0 ? std::min<long>(opt.max_tasks, static_cast<long>(todo.size()))
-                                        : static_cast<long>(todo.size());
+  if (!dist.is_writer()) done = read_done(opt.out + "/" + kJournalFile, s, shard);
+  done.freeze();
+  const long total = static_cast<long>(ts.size());
+  const long todo = static_cast<long>(done.todo_count());
+  const long limit = opt.max_tasks >= 0 ? std::min<long>(opt.max_tasks, todo) : todo;
 
+  // A finished row goes to the journal and is not kept.
   std::optional<JournalAppender> journal;
   if (dist.is_writer()) journal.emplace(opt.out + "/" + kJournalFile);
   ProgressBar bar("montecarlo", opt.progress && dist.is_writer());
   long finished = 0;
-  std::vector<JournalRow> fresh;
-  auto task = [&](long t) { return run_task(s, opt.out, todo[t].first, todo[t].second); };
-  auto record = [&](const JournalRow& row) {  // one at a time: the journal writer
-    journal->append(row);
+  auto task = [&](long t) {
+    const std::size_t slot = done.todo(static_cast<std::size_t>(t));
+    return run_task(s, opt.out, ts.run_of(slot), ts.config_of(slot));
+  };
+  auto record = [&](std::string_view line) {  // one at a time: the journal writer
+    journal->append(line);
     bar.update(static_cast<double>(++finished), static_cast<double>(limit));
   };
   if (dist.processes() == 1) {
-    fresh = run_tasks<JournalRow>(limit, opt.threads, task, [&](long, const JournalRow& row) { record(row); });
+    for_each_task<JournalRow>(limit, opt.threads, task, [&](long, JournalRow&& row) { record(row.line); });
   } else {
-    // Between processes a row travels as its journal line and is parsed back
-    // exactly (shortest round-trip numbers), so the files equal one process's.
+    // Between processes a row travels as its journal line, checked as a
+    // journal row is (the files equal one process's).
     const std::string header = journal_header(s) + "\n";
     dist.run(limit, [&](long t) { return task(t).line; },
              [&](long, std::string&& line) {
-               fresh.push_back(std::move(parse_journal(header + line + "\n", "row from a worker rank", s).front()));
-               record(fresh.back());
+               parse_journal(header + line + "\n", "row from a worker rank", s);
+               record(line);
              });
   }
   bar.finish();
@@ -140,15 +134,12 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
 
   MonteCarloResult res;
   res.tasks_total = total;
-  res.tasks_run = static_cast<long>(fresh.size());
-  rows.insert(rows.end(), std::make_move_iterator(fresh.begin()), std::make_move_iterator(fresh.end()));
-  sort_unique(rows);
-  res.tasks_done = static_cast<long>(rows.size());
+  res.tasks_run = finished;
+  res.tasks_done = static_cast<long>(done.count()) + (dist.is_writer() ? finished : limit);
   if (!dist.is_writer()) {  // a worker rank holds no rows; the writer finalises
-    res.tasks_done = static_cast<long>(done.size()) + limit;
     res.finalized = res.tasks_done == total;
   } else if (res.tasks_done == total) {
-    std::tie(res.diverged, res.invalid) = finalize(opt.out, s, rows, opt.figures);
+    std::tie(res.diverged, res.invalid) = finalize(opt.out, s, ts, opt.figures);
     res.finalized = true;
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -172,8 +163,8 @@ MonteCarloResult merge_shards(const std::vector<std::string>& dirs, const std::s
   write_merged_journal(out, m);
   MonteCarloResult res;
   res.tasks_total = m.sweep.runs * static_cast<long>(m.sweep.configs.size());
-  res.tasks_done = static_cast<long>(m.rows.size());
-  std::tie(res.diverged, res.invalid) = finalize(out, m.sweep, m.rows, figures);
+  res.tasks_done = m.index.present;
+  std::tie(res.diverged, res.invalid) = finalize(out, m.sweep, task_space(m.sweep, Shard{}), figures);
   res.finalized = true;
   return res;
 }
