@@ -260,6 +260,8 @@ std::size_t DoneSet::free_bits(std::size_t w) const {
 }
 
 std::size_t DoneSet::todo(std::size_t t) const {
+  if (t >= todo_count() || todo_before_.empty())
+    throw std::out_of_range("DoneSet::todo: task " + std::to_string(t) + " of " + std::to_string(todo_count()));
   // The word holding the t-th free bit, then that bit within the word.
   const auto it = std::upper_bound(todo_before_.begin(), todo_before_.end(), t);
   const std::size_t w = static_cast<std::size_t>(it - todo_before_.begin()) - 1;

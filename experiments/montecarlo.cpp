@@ -99,6 +99,10 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   if (dist.is_writer()) done = open_journal(opt.out, s, shard, opt.resume);
   dist.barrier();
   if (!dist.is_writer()) done = read_done(opt.out + "/" + kJournalFile, s, shard);
+  // The writer appends only after every rank has read the journal: a rank that
+  // read it late would otherwise count rows of this job as done and number the
+  // tasks differently (seen under load at 3 oversubscribed ranks).
+  dist.barrier();
   done.freeze();
   const long total = static_cast<long>(ts.size());
   const long todo = static_cast<long>(done.todo_count());
@@ -159,11 +163,12 @@ MonteCarloResult merge_shards(const std::vector<std::string>& dirs, const std::s
     for (std::size_t j = 0; j < i; ++j)
       if (fs::equivalent(dirs[i], dirs[j], ec)) throw InputError("merge: shard folder " + dirs[i] + " is given twice");
   }
-  const MergedJournal m = read_shards(dirs);
+  MergedJournal m = read_shards(dirs);
   write_merged_journal(out, m);
   MonteCarloResult res;
   res.tasks_total = m.sweep.runs * static_cast<long>(m.sweep.configs.size());
   res.tasks_done = m.index.present;
+  m.index = JournalIndex{};  // the shards' index is done with; finalize indexes the merged journal
   std::tie(res.diverged, res.invalid) = finalize(out, m.sweep, task_space(m.sweep, Shard{}), figures);
   res.finalized = true;
   return res;
