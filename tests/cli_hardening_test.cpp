@@ -259,6 +259,23 @@ TEST_F(CliTest, DiskFullIsAnIoErrorExit6WithTheReasonAndNothingHalfWritten) {
   EXPECT_TRUE(files_in(out).empty());
 }
 
+TEST_F(CliTest, DiskFullWhileStreamingRunsCsvLeavesNoHalfFileAndResumeFinishesIt) {
+  const std::string sw = tiny_sweep(root_, 3, 0.2);
+  const fs::path mc = root_ / "mc";
+  ASSERT_EQ(run({"montecarlo", sw, "--out", mc.string(), "--no-figures"}).exit_code, 0);
+  const std::string expected = read_text(mc / "runs.csv");
+  fs::remove(mc / "runs.csv");
+  // Resuming a complete journal writes sweep.json, shard.json, then runs.csv (streamed): its first write fails.
+  const CliResult r = run({"montecarlo", sw, "--out", mc.string(), "--no-figures", "--resume"}, "USVBENCH_FAIL_WRITE=3");
+  EXPECT_EQ(r.exit_code, 6) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("runs.csv"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(mc / "runs.csv"));
+  EXPECT_FALSE(has_temporary(mc));
+  ASSERT_EQ(run({"montecarlo", sw, "--out", mc.string(), "--no-figures", "--resume"}).exit_code, 0);
+  EXPECT_EQ(read_text(mc / "runs.csv"), expected);
+}
+
 TEST_F(CliTest, StaleTemporariesOfDeadProcessesAreRemovedByTheNextCommand) {
   const fs::path out = root_ / "stale";
   fs::create_directories(out);

@@ -3,6 +3,7 @@
 // sweep file's error messages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 #include <fstream>
@@ -101,6 +102,48 @@ TEST(MonteCarlo, ResumeAfterAnInterruptionEqualsTheUninterruptedSweep) {
   EXPECT_EQ(r.tasks_run, 7);
   EXPECT_EQ(slurp(cut + "/runs.csv"), slurp(full + "/runs.csv"));
   EXPECT_EQ(slurp(cut + "/summary.json"), slurp(full + "/summary.json"));
+}
+
+TEST(MonteCarlo, ResumeFromAJournalInAnyOrderWritesTheSameSortedFiles) {
+  // runs.csv is written from the journal on disk by byte offsets: rows in reverse
+  // completion order, and a task journalled twice (its first row counts), change nothing.
+  const std::string sweep = small_sweep_file();
+  const std::string full = fresh_dir("order_full"), cut = fresh_dir("order_cut");
+  montecarlo(options(sweep, full, 2));
+  auto o = options(sweep, cut, 1);
+  o.max_tasks = 9;
+  montecarlo(o);
+  std::vector<std::string> l = test::lines(slurp(cut + "/runs.journal.csv"));
+  ASSERT_EQ(l.size(), 10u);
+  std::reverse(l.begin() + 1, l.end());
+  l.push_back(l[1]);
+  std::string text;
+  for (const auto& x : l) text += x + "\n";
+  { std::ofstream(cut + "/runs.journal.csv", std::ios::binary | std::ios::trunc) << text; }
+  o.max_tasks = -1;
+  o.resume = true;
+  const auto r = montecarlo(o);
+  EXPECT_TRUE(r.finalized);
+  EXPECT_EQ(r.tasks_run, 3);
+  EXPECT_EQ(r.tasks_done, 12);
+  for (const char* f : {"runs.csv", "summary.json", "summary.csv", "paired.json", "paired.csv", "report.md"})
+    EXPECT_EQ(slurp(cut + "/" + f), slurp(full + "/" + f)) << f;
+  // A row of another shard's run in a shard's journal is refused, naming the line.
+  const std::string sh = fresh_dir("order_shard");
+  auto os = options(sweep, sh, 1);
+  os.shard_k = 1;
+  os.shard_n = 2;
+  os.max_tasks = 1;
+  montecarlo(os);
+  { std::ofstream(sh + "/runs.journal.csv", std::ios::app) << test::lines(slurp(full + "/runs.csv"))[3] << "\n"; }
+  os.resume = true;
+  try {
+    montecarlo(os);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("runs.journal.csv:3: run 1 does not belong to shard 1/2"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(MonteCarlo, ShardsMergeIntoTheSameFilesAsOneProcess) {
