@@ -1,16 +1,31 @@
 """Shared by the figure scripts of analysis/: a figure is saved under a temporary
 name in the same folder and renamed into place, so a failed or interrupted drawing
 never leaves a half-written png; SIGINT and SIGTERM end the script quietly (no
-traceback) after that clean-up. usvbench removes the temporaries of a killed
+traceback) after that clean-up; run() turns any failure into one line of reason and a
+documented exit status. usvbench removes the temporaries of a killed
 script (.NAME.tmpPID) the next time a command takes the folder."""
 import os
 import signal
 import sys
 
-import matplotlib
+# Exit statuses that usvbench turns into its warning (experiments/figures.cpp); the
+# reason itself is the last line the script writes to stderr.
+EXIT_NO_MATPLOTLIB = 3  # matplotlib or numpy cannot be imported
+EXIT_IO = 4             # a result file cannot be read or a figure cannot be written (OSError)
+EXIT_BAD_RESULTS = 5    # the result files do not hold what the script expects
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+NAME = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else "plot"
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: E402
+    import numpy  # noqa: F401,E402
+except ImportError as e:
+    print(f"{NAME}: cannot import matplotlib/numpy ({e}); install python3-matplotlib python3-numpy",
+          file=sys.stderr)
+    sys.exit(EXIT_NO_MATPLOTLIB)
 
 
 def _stop(signum, _frame):
@@ -32,3 +47,18 @@ def save_figure(fig, fig_dir, name, dpi):
         if os.path.exists(tmp):
             os.remove(tmp)
         plt.close(fig)
+
+
+def run(main, *args):
+    """Runs main(*args) and exits with its status; a failure becomes one line on stderr
+    (the reason usvbench reports) and one of the exit statuses above."""
+    try:
+        rc = main(*args)
+    except OSError as e:
+        where = f" {e.filename}" if getattr(e, "filename", None) else ""
+        print(f"{NAME}: cannot read or write{where}: {e.strerror or e}", file=sys.stderr)
+        sys.exit(EXIT_IO)
+    except Exception as e:  # noqa: BLE001 (any other failure: results not as expected)
+        print(f"{NAME}: the results cannot be drawn: {type(e).__name__}: {e}", file=sys.stderr)
+        sys.exit(EXIT_BAD_RESULTS)
+    sys.exit(rc or 0)

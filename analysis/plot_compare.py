@@ -8,7 +8,7 @@ import csv
 import os
 import sys
 
-from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
+from plot_common import run, save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -73,4 +73,4 @@ def main(out, names):
 if __name__ == "__main__":
     if len(sys.argv) < 3:
         sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2:])
+    run(main, sys.argv[1], sys.argv[2:])

@@ -18,7 +18,7 @@ import csv
 import os
 import sys
 
-from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
+from plot_common import run, save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import cbook  # noqa: E402
 import numpy as np  # noqa: E402
@@ -161,4 +161,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run(main)

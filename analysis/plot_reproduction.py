@@ -8,7 +8,7 @@ Uses Debian's python3-matplotlib and python3-numpy only.
 import os
 import sys
 
-from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
+from plot_common import run, save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -212,4 +212,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run(main)

@@ -12,7 +12,7 @@ import csv
 import os
 import sys
 
-from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
+from plot_common import run, save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 KINDS = [("control", "control update (controller + observer)"),
@@ -65,4 +65,4 @@ if __name__ == "__main__":
     if len(sys.argv) != 2:
         print(__doc__, file=sys.stderr)
         sys.exit(2)
-    sys.exit(main(sys.argv[1]))
+    run(main, sys.argv[1])

@@ -7,7 +7,7 @@ import csv
 import os
 import sys
 
-from plot_common import save_figure  # noqa: E402  (selects the Agg backend)
+from plot_common import run, save_figure  # noqa: E402  (selects the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -70,4 +70,4 @@ def main(out):
 if __name__ == "__main__":
     if len(sys.argv) != 2:
         sys.exit(__doc__)
-    main(sys.argv[1])
+    run(main, sys.argv[1])

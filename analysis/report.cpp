@@ -24,8 +24,26 @@ void Report::image(const std::string& path, const std::string& caption) {
 }
 void Report::figures_not_drawn(const std::string& note) {
   if (note.empty()) return;
+  blocks_.push_back({Block::Marker, 0, kFiguresBegin, {}, {}});
   heading("Figures");
   paragraph(note);
+  blocks_.push_back({Block::Marker, 0, kFiguresEnd, {}, {}});
+}
+
+namespace {
+Report figures_section(const std::vector<std::string>& files) {
+  Report r("");
+  r.heading("Figures");
+  for (const auto& f : files) r.image("figures/" + f, f);
+  return r;
+}
+}  // namespace
+
+std::string Report::figures_markdown(const std::vector<std::string>& files) {
+  return std::string(kFiguresBegin) + "\n\n" + figures_section(files).markdown_blocks() + kFiguresEnd + "\n\n";
+}
+std::string Report::figures_html(const std::vector<std::string>& files) {
+  return std::string(kFiguresBegin) + "\n" + figures_section(files).html_blocks() + kFiguresEnd + "\n";
 }
 
 namespace {
@@ -52,8 +70,10 @@ std::string escape(const std::string& s) {
 }
 }  // namespace
 
-std::string Report::markdown() const {
-  std::string o = "# " + title_ + "\n\n";
+std::string Report::markdown() const { return "# " + title_ + "\n\n" + markdown_blocks(); }
+
+std::string Report::markdown_blocks() const {
+  std::string o;
   for (const auto& b : blocks_) {
     switch (b.kind) {
       case Block::Heading: o += std::string(b.level, '#') + " " + b.text + "\n\n"; break;
@@ -77,6 +97,7 @@ std::string Report::markdown() const {
         break;
       }
       case Block::Image: o += "![" + b.text + "](" + b.items[0] + ")\n\n*" + b.text + "*\n\n"; break;
+      case Block::Marker: o += b.text + "\n\n"; break;
     }
   }
   return o;
@@ -90,6 +111,11 @@ std::string Report::html() const {
       "text-align:left}th{background:#eee}img{max-width:100%}figure{margin:1.5em 0}figcaption{font-style:italic}"
       "code{background:#f3f3f3;padding:0 3px}</style></head><body>\n<h1>" +
       escape(title_) + "</h1>\n";
+  return o + html_blocks() + "</body></html>\n";
+}
+
+std::string Report::html_blocks() const {
+  std::string o;
   for (const auto& b : blocks_) {
     switch (b.kind) {
       case Block::Heading: {
@@ -118,9 +144,10 @@ std::string Report::html() const {
         o += "<figure><img src=\"" + escape(b.items[0]) + "\" alt=\"" + escape(b.text) + "\"><figcaption>" +
              escape(b.text) + "</figcaption></figure>\n";
         break;
+      case Block::Marker: o += b.text + "\n"; break;
     }
   }
-  return o + "</body></html>\n";
+  return o;
 }
 
 }  // namespace usv

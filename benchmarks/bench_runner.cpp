@@ -126,12 +126,18 @@ int run_bench(const BenchOptions& opt) {
   dir.write_text("timing.md", md);
   dir.commit();
 
+  FigureDraw figs;
   if (opt.figures) {
-    draw_figures(ResultKind::bench, opt.out);  // a failure is a warning with the redraw command
+    figs = draw_figures(ResultKind::bench, opt.out);  // a failure is a warning with the redraw command
+    if (!figs.ok()) {  // the note between the markers that `usvbench figures DIR` replaces
+      Report note("");
+      note.figures_not_drawn(figs.report_note(opt.out));
+      write_file_atomic(opt.out + "/timing.md", md + "\n" + note.markdown().substr(3));
+    }
     throw_if_interrupted();
   }
   std::printf("bench: %zu benchmarks; bench.json, timing.csv, timing.md%s in %s\n", n,
-              opt.figures ? ", figures/timing.png" : "", opt.out.c_str());
+              opt.figures && figs.ok() ? ", figures/timing.png" : "", opt.out.c_str());
   return static_cast<int>(n);
 }
 

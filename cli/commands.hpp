@@ -41,6 +41,8 @@ class Command {
  public:
   virtual ~Command() = default;
   bool parsed() const { return sub != nullptr && sub->parsed(); }
+  // The option appeared on the command line (even with an empty value).
+  bool given(const char* option) const { return sub != nullptr && sub->count(option) > 0; }
   // Runs the parsed subcommand; returns the exit code or throws (main() maps the exception).
   virtual int run() = 0;
 

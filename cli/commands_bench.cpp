@@ -4,6 +4,8 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "experiments/output_lock.hpp"
+#include "experiments/result_kind.hpp"
 #ifdef USVBENCH_HAVE_BENCHMARKS
 #include "benchmarks/bench_runner.hpp"
 #endif
@@ -25,6 +27,8 @@ class BenchCommand : public Command {
     bo.repetitions = reps;
     bo.benchmark_args = sub->remaining();
     bo.figures = !no_figures;
+    const usv::OutputLock lock(out);
+    usv::refuse_other_results(out, usv::ResultKind::bench);
     usv::bench::run_bench(bo);
     return kExitOk;
 #else

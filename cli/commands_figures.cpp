@@ -19,7 +19,7 @@ class FiguresCommand : public Command {
   int run() override {
     const usv::ResultKind kind = usv::detect_result_kind(dir);
     const usv::OutputLock lock(dir);  // one writer per folder: not while its command still runs
-    const usv::FigureDraw d = usv::draw_figures(kind, dir);
+    const usv::FigureDraw d = usv::redraw_figures(dir);
     usv::throw_if_interrupted();
     if (!d.ok()) return kExitFailure;  // the warning names the reason
     std::printf("figures: %zu figure(s) of %s in %s/figures\n", d.files.size(), usv::result_kind_name(kind),

@@ -11,6 +11,7 @@
 #include "core/params.hpp"
 #include "disturbances/disturbance.hpp"
 #include "experiments/output_lock.hpp"
+#include "experiments/result_kind.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
@@ -47,6 +48,7 @@ class SimulateCommand : public Command {
 
   int run() override {
     const usv::OutputLock lock(out);
+    usv::refuse_other_results(out, usv::ResultKind::simulate);
     const int rc = simulate();
     usv::throw_if_interrupted();
     return rc;
@@ -100,11 +102,12 @@ class ReproduceCommand : public Command {
 
   int run() override {
     if (t_final > 0) opt.t_final = t_final;
-    if (!threads.empty()) opt.threads = static_cast<int>(usv::parse_long(threads, 0, 1024, "--threads"));
+    if (given("--threads")) opt.threads = static_cast<int>(usv::parse_long(threads, 0, 1024, "--threads"));
     opt.figures = !no_figures;
     opt.robustness = !no_robustness;
     opt.progress = usv::progress_wanted();
     const usv::OutputLock lock(opt.out);
+    usv::refuse_other_results(opt.out, usv::ResultKind::reproduction);
     const int diverged = usv::reproduce(opt);
     usv::throw_if_interrupted();
     std::printf("reproduce: report in %s/report.md (%d run(s) diverged; see the report)\n", opt.out.c_str(),

@@ -12,6 +12,7 @@
 #include "core/params.hpp"
 #include "experiments/montecarlo.hpp"
 #include "experiments/output_lock.hpp"
+#include "experiments/result_kind.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/task_distributor.hpp"
 
@@ -31,16 +32,20 @@ class MonteCarloCommand : public Command {
     if (sweep_file.empty()) throw usv::InputError("montecarlo: give a sweep file (or --replay DIR --run i)");
     if (opt.out.empty()) opt.out = "results/" + std::filesystem::path(sweep_file).stem().string();
     opt.sweep_path = sweep_file;
-    if (!runs.empty()) opt.runs = usv::parse_long(runs, 1, 1000000000L, "--runs");
-    if (!seed.empty()) opt.seed = usv::parse_seed(seed, "--seed");
-    if (!threads.empty()) opt.threads = static_cast<int>(usv::parse_long(threads, 0, 1024, "--threads"));
+    // given(), not !value.empty(): `--runs ""` is a bad value, not an absent option.
+    if (given("--runs")) opt.runs = usv::parse_long(runs, 1, 1000000000L, "--runs");
+    if (given("--seed")) opt.seed = usv::parse_seed(seed, "--seed");
+    if (given("--threads")) opt.threads = static_cast<int>(usv::parse_long(threads, 0, 1024, "--threads"));
     if (keep >= 0) opt.keep = keep;
-    if (!shard.empty()) parse_shard();
+    if (given("--shard")) parse_shard();
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();
     // Under usvbench-mpi only the writer rank holds the folder.
     std::optional<usv::OutputLock> lock;
-    if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out);
+    if (usv::task_distributor(opt.threads).is_writer()) {
+      lock.emplace(opt.out);
+      usv::refuse_other_results(opt.out, usv::ResultKind::montecarlo);
+    }
     const auto r = usv::montecarlo(opt);
     usv::throw_if_interrupted();
     const double rate = r.wall_seconds > 0 ? r.tasks_run / r.wall_seconds : 0.0;
@@ -60,7 +65,7 @@ class MonteCarloCommand : public Command {
     if (replay_index < 0) throw usv::InputError("--replay needs --run i");
     // The replayed sweep is the one stored in the folder: options that would
     // change it are refused rather than silently ignored.
-    if (!sweep_file.empty() || !seed.empty() || !runs.empty() || !shard.empty() || keep >= 0 || opt.resume)
+    if (!sweep_file.empty() || given("--seed") || given("--runs") || given("--shard") || keep >= 0 || opt.resume)
       throw usv::InputError("--replay: the sweep, its seed and runs come from " + replay_dir +
                             "/sweep.json; do not give a sweep file, --seed, --runs, --shard, --keep or --resume");
     const usv::OutputLock lock(replay_dir);
@@ -92,6 +97,7 @@ class MergeCommand : public Command {
 
   int run() override {
     const usv::OutputLock lock(out);
+    usv::refuse_other_results(out, usv::ResultKind::montecarlo);
     const auto r = usv::merge_shards(dirs, out, !no_figures);
     usv::throw_if_interrupted();
     std::printf("merge: %ld rows into %s (%ld diverged, %ld invalid draws)\n", r.tasks_done, out.c_str(), r.diverged,

@@ -28,6 +28,15 @@ std::vector<std::string> split_dotted(const std::string& dotted) {
   return parts;
 }
 
+bool safe_path_name(const std::string& n) {
+  if (n.empty() || n.size() > 64 || n == "." || n == "..") return false;
+  for (char c : n)
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+          c == '-'))
+      return false;
+  return true;
+}
+
 std::string printable(const std::string& s) {
   std::string out;
   out.reserve(s.size());

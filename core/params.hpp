@@ -24,6 +24,9 @@ using json = nlohmann::json;
 
 // `s` with control characters, DEL and bytes that are not valid UTF-8 written
 // as \xNN, so that a NUL or an escape sequence in a key cannot cut or garble a message.
+// A name used as a folder name (configurations, compared controllers): 1 to 64
+// characters from A-Z a-z 0-9 _ . -, not "." or "..".
+bool safe_path_name(const std::string& n);
 std::string printable(const std::string& s);
 
 // Bad user input: the message names the offending key (non-printable bytes escaped).

@@ -23,7 +23,9 @@ struct ProgramExit {
 // arguments argv[1..], stdin/stdout/stderr inherited, and waits for it.
 // Throws std::runtime_error if it cannot be started (missing, not executable)
 // or argv is empty.
-ProgramExit run_program(const std::vector<std::string>& argv);
+// With stderr_tail, the child's stderr goes to a pipe instead and its last 8 KiB
+// end up in *stderr_tail (the plotting scripts write their reason there).
+ProgramExit run_program(const std::vector<std::string>& argv, std::string* stderr_tail = nullptr);
 
 // As run_program, and throws std::runtime_error("<what>: `argv...` <exit>") unless it exits with 0.
 void run_program_checked(const std::vector<std::string>& argv, const std::string& what);

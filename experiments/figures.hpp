@@ -13,16 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "experiments/result_kind.hpp"
+
 namespace usv {
-
-// The command that wrote a result folder, as told by its files.
-enum class ResultKind { reproduction, montecarlo, tune, compare, bench };
-const char* result_kind_name(ResultKind k);  // "reproduce", "montecarlo", "tune", "compare", "bench"
-
-// reproduce: claims.json + runs/; montecarlo/merge: sweep.json + runs.csv;
-// compare: compare.json; tune: history.csv + best.json; bench: bench.json +
-// timing.csv. InputError naming the folder when none matches.
-ResultKind detect_result_kind(const std::string& dir);
 
 struct FigureDraw {
   std::vector<std::string> files;  // png names in DIR/figures, sorted; empty when not drawn
@@ -37,6 +30,11 @@ struct FigureDraw {
 // for a failing or interrupted script: the returned failure says why, and a
 // warning with the redraw command has gone to stderr.
 FigureDraw draw_figures(ResultKind kind, const std::string& dir);
+
+// `usvbench figures DIR`: the kind detected from the files; for compare also the
+// figures of each tuned controller's folder and of heldout/. A report that says
+// its figures were not drawn gets the images instead. The failure (if any) is the first one.
+FigureDraw redraw_figures(const std::string& dir);
 
 // "usvbench figures DIR", DIR quoted for a shell when it needs it.
 std::string redraw_command(const std::string& dir);

@@ -14,15 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool valid_config_name(const std::string& n) {
-  if (n.empty() || n.size() > 64 || n == "." || n == "..") return false;
-  for (char c : n)
-    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
-          c == '-'))
-      return false;
-  return true;
-}
-
 // True if dotted path `a` equals `b` or one is a prefix of the other at a dot.
 bool paths_overlap(const std::string& a, const std::string& b) {
   const std::string& s = a.size() <= b.size() ? a : b;
@@ -189,7 +180,7 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
     ParamReader cr(c, path);
     cr("name", cfg.name);
     // The name becomes a folder (trajectories/run_i/NAME, replay/run_i/NAME) and a runs.csv field.
-    if (!valid_config_name(cfg.name))
+    if (!safe_path_name(cfg.name))
       fail_key(path, "name", "is required: 1 to 64 characters from A-Z a-z 0-9 _ . -, not \".\" or \"..\" (got \"" +
                                  cfg.name + "\")");
     for (const auto& other : s.configs)

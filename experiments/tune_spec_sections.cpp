@@ -218,6 +218,13 @@ void read_optimizer(ParamReader& rd, TuneSpec& s) {
     o.seed = static_cast<std::uint64_t>(seed);
     orr2.finish();
   }
+  // NLopt's population-based algorithms need more points than dimensions (CRS2
+  // with population <= n reads past its arrays: a crash, not an error code).
+  const std::size_t n = s.params.size();
+  if (o.population > 0 && static_cast<std::size_t>(o.population) < n + 1)
+    fail_key("optimizer", "population",
+             "must be 0 (NLopt's default) or at least the number of tuned parameters + 1 = " + std::to_string(n + 1) +
+                 " (got " + std::to_string(static_cast<long long>(o.population)) + ")");
   if (!polish_given) o.polish = is_global_algorithm(o.algorithm) ? "LN_BOBYQA" : "";
   // BOBYQA needs two or more variables; one parameter gets LN_SBPLX instead.
   if (s.params.size() < 2) {

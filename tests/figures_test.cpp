@@ -81,6 +81,65 @@ TEST_F(CliTest, FiguresThatCannotBeDrawnKeepTheResultsAndNameTheRedrawCommand) {
   fs::remove(mc / "figures");
   EXPECT_EQ(run({"figures", mc.string()}).exit_code, 0);
   EXPECT_EQ(pngs(mc / "figures"), (std::vector<std::string>{"boxplots.png", "ecdf.png"}));
+  // The report no longer says they were not drawn: it shows them.
+  for (const char* name : {"report.md", "report.html"}) {
+    const std::string doc = read_text(mc / name);
+    EXPECT_EQ(doc.find("The figures were not drawn"), std::string::npos) << name;
+    EXPECT_NE(doc.find("figures/ecdf.png"), std::string::npos) << name;
+    EXPECT_NE(doc.find("figures/boxplots.png"), std::string::npos) << name;
+  }
+}
+
+TEST_F(CliTest, AScriptThatFailsNamesItsReasonNotAGuess) {
+  // A matplotlib that cannot be imported (first on PYTHONPATH), then results the script cannot read.
+  const fs::path fake = root_ / "fakempl" / "matplotlib";
+  fs::create_directories(fake);
+  write_text(fake / "__init__.py", "raise ImportError('no matplotlib in this test')\n");
+  const std::string sw = tiny_sweep(root_, 2, 1);
+  const fs::path mc = root_ / "mc";
+  const CliResult r = run({"montecarlo", sw, "--out", mc.string()}, "PYTHONPATH=" + quote((root_ / "fakempl").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("exit status 3: plot_montecarlo.py: cannot import matplotlib/numpy (no matplotlib in this test)"),
+            std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("Traceback"), std::string::npos) << r.err;
+  write_text(mc / "runs.csv", "run,config\n0,binn\n");  // no status column
+  const CliResult f = run({"figures", mc.string()});
+  EXPECT_EQ(f.exit_code, 1) << f.err;
+  EXPECT_NE(f.err.find("exit status 5: plot_montecarlo.py: the results cannot be drawn: ValueError"), std::string::npos)
+      << f.err;
+  EXPECT_EQ(f.err.find("matplotlib"), std::string::npos) << "no matplotlib guess for bad data: " << f.err;
+  EXPECT_EQ(f.err.find("draw the figures with"), std::string::npos) << "no advice to run itself again: " << f.err;
+}
+
+TEST_F(CliTest, CompareFolderEntriesMustBeSafeFolderNames) {
+  const fs::path cmp = root_ / "cmp";
+  fs::create_directories(cmp);
+  for (const std::string bad : {"../elsewhere", "/etc", "a\nb", "..", ""}) {
+    write_text(cmp / "compare.json", json{{"controllers", json::array({json{{"directory", bad}}})}}.dump());
+    const CliResult r = run({"figures", cmp.string()});
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;  // bad input, before any script starts
+    EXPECT_NE(r.err.find("controllers.directory: must be a folder name"), std::string::npos) << bad << ": " << r.err;
+  }
+}
+
+TEST_F(CliTest, ACommandRefusesAFolderHoldingAnotherCommandsResults) {
+  const std::string sw = tiny_sweep(root_, 2, 1);
+  const fs::path mc = root_ / "mc";
+  ASSERT_EQ(run({"montecarlo", sw, "--out", mc.string(), "--no-figures"}).exit_code, 0);
+  const std::string runs = read_text(mc / "runs.csv");
+  const CliResult s = run({"simulate", paper("paper_straight"), "--out", mc.string(), "--set", kFast});
+  EXPECT_EQ(s.exit_code, 2) << s.err;
+  EXPECT_NE(s.err.find("holds the results of `usvbench montecarlo`"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(mc / "trajectory.csv"));
+  fs::path one;
+  ASSERT_EQ(simulate(paper("paper_straight"), {kFast}, one).exit_code, 0);
+  const CliResult m = run({"montecarlo", sw, "--out", one.string(), "--no-figures"});
+  EXPECT_EQ(m.exit_code, 2) << m.err;
+  EXPECT_NE(m.err.find("holds the results of `usvbench simulate`"), std::string::npos) << m.err;
+  const CliResult rep = run({"reproduce", "--out", mc.string(), "--t-final", "1"});
+  EXPECT_EQ(rep.exit_code, 2) << rep.err;
+  EXPECT_EQ(read_text(mc / "runs.csv"), runs);
+  EXPECT_FALSE(fs::exists(mc / "claims.json"));
 }
 
 TEST_F(CliTest, SigintWhileDrawingExits130KeepsResultsAndLeavesNoDrawingProcess) {
@@ -152,6 +211,12 @@ TEST_F(CliTest, NumericOptionsGiveOneMessageFormNamingTheOption) {
   bad({"compare", tune, "--out", mc, "--budget", "0"}, "--budget: must be an integer in [1, ");
   bad({"reproduce", "--out", mc, "--t-final", "-2"}, "--t-final: must be a finite number > 0 (got \"-2\")");
   bad({"reproduce", "--out", mc, "--t-final", "inf"}, "--t-final: must be a finite number > 0");
+  // An empty value is a bad value, not an absent option.
+  bad({"montecarlo", sw, "--out", mc, "--runs", ""}, "--runs: must be an integer in [1, ");
+  bad({"montecarlo", sw, "--out", mc, "--seed", ""}, "--seed: must be an integer in [0, ");
+  bad({"montecarlo", sw, "--out", mc, "--threads", ""}, "--threads: must be an integer in [0, 1024]");
+  bad({"montecarlo", sw, "--out", mc, "--shard", ""}, "--shard: expected k/n");
+  bad({"reproduce", "--out", mc, "--threads", ""}, "--threads: must be an integer in [0, 1024]");
   EXPECT_TRUE(files_in(mc).empty());
 }
 

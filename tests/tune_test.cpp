@@ -239,6 +239,10 @@ TEST_F(TuneTest, BadTuneFilesExit2NamingTheKeyAndWriteNothing) {
       {[](json& j) { j["optimizer"]["algorithm"] = "GN_MAGIC"; }, {"optimizer.algorithm", "GN_MAGIC", "LN_BOBYQA", "GN_CRS2_LM"}},
       {[](json& j) { j["optimizer"]["budget"] = 0; }, {"optimizer.budget"}},
       {[](json& j) { j["optimizer"]["budget"] = -5; }, {"optimizer.budget"}},
+      // 2 tuned parameters: CRS2 with a population <= 2 crashed inside NLopt (exit 139).
+      {[](json& j) { j["optimizer"]["algorithm"] = "GN_CRS2_LM"; j["optimizer"]["population"] = 2; },
+       {"optimizer.population", "at least the number of tuned parameters + 1 = 3"}},
+      {[](json& j) { j["optimizer"]["population"] = 1; }, {"optimizer.population"}},
       {[](json& j) { j["objective"]["terms"][0]["metric"] = "itea"; }, {"objective.terms.0.metric", "itea", metric_names_joined()}},
       {[](json& j) { j["objective"]["constraints"] = {{{"metric", "peak_tau"}, {"max", 3e5}}}; },
        {"objective.constraints.0.metric", "peak_tau", metric_names_joined()}},

@@ -1,0 +1,27 @@
+// Which command wrote a result folder, as told by its files: `usvbench figures`
+// picks the plotting script by it, and every command refuses an output folder
+// that holds another command's finished results (they would be mixed and partly
+// overwritten).
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace usv {
+
+enum class ResultKind { simulate, reproduction, montecarlo, tune, compare, bench };
+const char* result_kind_name(ResultKind k);  // "simulate", "reproduce", "montecarlo", "tune", "compare", "bench"
+
+// reproduce: claims.json + runs/; montecarlo/merge: sweep.json + runs.csv;
+// compare: compare.json; tune: history.csv + best.json; bench: bench.json +
+// timing.csv; simulate: metrics.json + scenario.json. Nothing when none matches.
+std::optional<ResultKind> result_kind_of(const std::string& dir);
+
+// As result_kind_of, InputError naming the folder when none matches (or it is not a folder).
+ResultKind detect_result_kind(const std::string& dir);
+
+// InputError (naming the folder and the other command) when dir holds the
+// finished results of a command other than `mine`.
+void refuse_other_results(const std::string& dir, ResultKind mine);
+
+}  // namespace usv
