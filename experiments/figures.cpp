@@ -101,6 +101,9 @@ FigureDraw draw_one(ResultKind kind, const std::string& dir, bool hint) {
   try {
     if (kind == ResultKind::compare)
       for (auto& n : compare_names(dir)) argv.push_back(std::move(n));
+    std::error_code lec;
+    if (fs::is_symlink(fs::path(dir) / "figures", lec))
+      throw std::runtime_error((fs::path(dir) / "figures").string() + " is a symbolic link; figures are not drawn through it");
     fs::create_directories(fs::path(dir) / "figures");
     std::string err;
     const ProgramExit e = run_program(argv, &err);

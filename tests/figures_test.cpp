@@ -78,6 +78,14 @@ TEST_F(CliTest, FiguresThatCannotBeDrawnKeepTheResultsAndNameTheRedrawCommand) {
   const CliResult f = run({"figures", mc.string()});
   EXPECT_EQ(f.exit_code, 1) << f.err;
   EXPECT_NE(f.err.find("figures not drawn"), std::string::npos) << f.err;
+  // A symbolic link in its place is not followed (figures would land outside the folder).
+  fs::remove(mc / "figures");
+  fs::create_directories(root_ / "outside");
+  fs::create_directory_symlink(root_ / "outside", mc / "figures");
+  const CliResult l = run({"figures", mc.string()});
+  EXPECT_EQ(l.exit_code, 1) << l.err;
+  EXPECT_NE(l.err.find("is a symbolic link"), std::string::npos) << l.err;
+  EXPECT_TRUE(fs::is_empty(root_ / "outside"));
   fs::remove(mc / "figures");
   EXPECT_EQ(run({"figures", mc.string()}).exit_code, 0);
   EXPECT_EQ(pngs(mc / "figures"), (std::vector<std::string>{"boxplots.png", "ecdf.png"}));
