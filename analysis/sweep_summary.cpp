@@ -136,7 +136,6 @@ SweepSummary summarise_sweep(const std::vector<std::string>& configs, std::uint6
     }
     s.per_config.push_back(std::move(cs));
   }
-  std::vector<double> family_p;
   for (std::size_t c = 1; c < nc; ++c) {
     for (Metric m : metrics) {
       PairedComparison pc;
@@ -165,16 +164,22 @@ SweepSummary summarise_sweep(const std::vector<std::string>& configs, std::uint6
       pc.wilcoxon = stats::wilcoxon_signed_rank(stats::outcome_differences(a, b));
       pc.in_family = pc.pairs > 0;
       pc.p_holm = kNaN;
-      if (pc.in_family) family_p.push_back(pc.wilcoxon.p_value);
       s.paired.push_back(pc);
     }
   }
+  adjust_paired_family(s);
+  return s;
+}
+
+void adjust_paired_family(SweepSummary& s) {
+  std::vector<double> family_p;
+  for (const auto& pc : s.paired)
+    if (pc.in_family) family_p.push_back(pc.wilcoxon.p_value);
   const std::vector<double> adjusted = stats::holm_adjust(family_p);
   std::size_t k = 0;
   for (auto& pc : s.paired)
     if (pc.in_family) pc.p_holm = adjusted[k++];
   s.family_size = static_cast<long>(family_p.size());
-  return s;
 }
 
 }  // namespace usv

@@ -100,6 +100,10 @@ SweepSummary summarise_sweep(const std::vector<std::string>& configs, std::uint6
 SweepSummary summarise_sweep(const std::vector<std::string>& configs, std::uint64_t master_seed,
                              const stats::BootstrapParams& bootstrap, const std::vector<RunRecord>& records);
 
+// Holm's correction over the family (the paired comparisons with in_family set):
+// p_holm and family_size, in the order of s.paired.
+void adjust_paired_family(SweepSummary& s);
+
 std::string summary_json(const SweepSummary& s);  // summary.json text
 std::string summary_csv(const SweepSummary& s);
 std::string paired_json(const SweepSummary& s);

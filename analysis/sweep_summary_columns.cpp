@@ -158,14 +158,7 @@ SweepSummary summarise_sweep_columns(const std::vector<std::string>& configs, st
                    configs, master_seed, bootstrap);
     }
   }
-  std::vector<double> family_p;
-  for (const auto& pc : s.paired)
-    if (pc.in_family) family_p.push_back(pc.wilcoxon.p_value);
-  const std::vector<double> adjusted = stats::holm_adjust(family_p);
-  std::size_t k = 0;
-  for (auto& pc : s.paired)
-    if (pc.in_family) pc.p_holm = adjusted[k++];
-  s.family_size = static_cast<long>(family_p.size());
+  adjust_paired_family(s);
   return s;
 }
 
