@@ -15,6 +15,8 @@
 // nftsm, ntsm) or the BINN / command-filter substitutes (binn_ntsm, eq. 30, 39).
 #pragma once
 
+#include <cmath>
+
 #include "controllers/virtual_control.hpp"
 #include "plants/vessel.hpp"
 
@@ -30,16 +32,43 @@ struct YawChannel {
 
 // The guard on b of eq. 43: |b| >= b_min, keeping b's sign (b = 0 counts as
 // positive). Sets `guarded` when it changes b.
-double guard_b(double b, double b_min, bool& guarded);
+inline double guard_b(double b, double b_min, bool& guarded) {
+  guarded = std::fabs(b) < b_min;
+  if (guarded) return b < 0 ? -b_min : b_min;
+  return b;
+}
 
-YawChannel yaw_channel(const VesselParams& model, const VesselState& x, const VirtualLaw& w,
-                       const DisturbanceEstimate& dh, double tau_u, double b_min);
+// Header-inline (as virtual_law is): every controller calls these once per RK
+// stage, and inlined into compute() their inputs stay in registers instead of
+// passing through a YawChannel in memory. The same expressions in the same
+// operation order as the former out-of-line definitions: bit-identical.
+inline YawChannel yaw_channel(const VesselParams& model, const VesselState& x, const VirtualLaw& w,
+                              const DisturbanceEstimate& dh, double tau_u, double b_min) {
+  const double m11 = model.m11, m22 = model.m22;
+  const double d11 = model.d11, d22 = model.d22;
+  const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
+  YawChannel y;
+  y.v_dot = (-m11 * u * r - d22 * v + dh.tau_d_hat[1]) / m22;             // eq. 3
+  y.u_dot = (m22 * v * r - d11 * u + tau_u + dh.tau_d_hat[0]) / m11;      // eq. 3
+  y.ve_dot = y.v_dot - w.alpha_v_dot;
+  y.b_raw = m22 * w.alpha_u - m11 * u;
+  y.b = guard_b(y.b_raw, b_min, y.guarded);
+  return y;
+}
 
 // h of eq. 42 with the controller's alpha_u' and omega'. `bracket` is added
 // inside m22 m33 (r alpha_u' - omega' + bracket): binn_ntsm's reaching term
 // c2 sig^(2 - p2/q2)(ve'), where eq. 42 places it; smc and nftsm pass 0 and add
 // their own terms to h.
-double yaw_h(const YawChannel& y, const VesselParams& model, const VesselState& x, const VirtualLaw& w,
-             const DisturbanceEstimate& dh, double alpha_u_dot, double omega_dot, double bracket = 0.0);
+inline double yaw_h(const YawChannel& y, const VesselParams& model, const VesselState& x, const VirtualLaw& w,
+                    const DisturbanceEstimate& dh, double alpha_u_dot, double omega_dot, double bracket = 0.0) {
+  const double m11 = model.m11, m22 = model.m22, m33 = model.m33;
+  const double d22 = model.d22, d33 = model.d33;
+  const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
+  // One expression, in the operation order of eq. 42 (results stay bit-identical).
+  return m22 * w.alpha_u * ((m11 - m22) * u * v - d33 * r) +
+         m22 * m33 * (r * alpha_u_dot - omega_dot + bracket) - d22 * m33 * y.v_dot - m11 * m33 * y.u_dot * r +
+         m11 * d33 * u * r + m11 * (m22 - m11) * u * u * v + m33 * dh.tau_d_hat_dot[1];
+}
 
 }  // namespace usv
