@@ -65,6 +65,7 @@ Vec3 BinnNtsm::compute(double, const VesselState& x, const RefPoint& ref, const 
   const double m11 = model_.m11, m22 = model_.m22;
   const double d11 = model_.d11;
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
+  const double xi = xc[0], X1 = xc[1], X2 = xc[2];  // integral of ue, Xu or Fu, Xv or Fv
 
   const VirtualLaw w = virtual_law(law_, x, ref);  // eq. 8-11, 38
   const double ue = u - w.alpha_u;                 // eq. 10
@@ -73,20 +74,20 @@ Vec3 BinnNtsm::compute(double, const VesselState& x, const RefPoint& ref, const 
   // BINN (eq. 29, 39) or command filter: the state derivatives.
   double Xu_dot, Xv_dot;
   if (mode_ == DerivativeMode::filtered) {
-    Xu_dot = (w.alpha_u - xc[1]) / p_.T_f;
-    Xv_dot = (w.omega - xc[2]) / p_.T_f;
+    Xu_dot = (w.alpha_u - X1) / p_.T_f;
+    Xv_dot = (w.omega - X2) / p_.T_f;
   } else {
-    Xu_dot = shunting_rate(p_.A1, p_.B1, p_.D1, xc[1], w.alpha_u);
-    Xv_dot = shunting_rate(p_.A2, p_.B2, p_.D2, xc[2], w.omega);
+    Xu_dot = shunting_rate(p_.A1, p_.B1, p_.D1, X1, w.alpha_u);
+    Xv_dot = shunting_rate(p_.A2, p_.B2, p_.D2, X2, w.omega);
   }
-  xc_dot[0] = ue;
-  xc_dot[1] = Xu_dot;
-  xc_dot[2] = Xv_dot;
+  // xc_dot and diag are written last: a store through them could alias the
+  // inputs as far as the compiler knows and would force every later read of
+  // x, ref, dh and the gains to reload.
 
   // Surge, eq. 27 and 31 (alpha_u' := Xu' unless exact).
   const double alpha_u_dot = mode_ == DerivativeMode::exact ? w.alpha_u_dot : Xu_dot;
   const SigPair su = sig_pair(ue, surge_pow_, surge_reach_pow_);  // sig^(p1/q1), sig^(2 - p1/q1)
-  const double s1 = xc[0] + p_.beta1 * su.first;
+  const double s1 = xi + p_.beta1 * su.first;
   const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - m11 * surge_reach_coef_ * su.second -
                        p_.lambda1 * sat(s1, p_.sat_delta) - dh.tau_d_hat[0];
 
@@ -99,9 +100,12 @@ Vec3 BinnNtsm::compute(double, const VesselState& x, const RefPoint& ref, const 
                          yaw_reach_coef_ * sy.second);  // eq. 42
   const double tau_r = -h / y.b - p_.lambda2 * sat(s2, p_.sat_delta) - dh.tau_d_hat[2];  // eq. 43
 
+  xc_dot[0] = ue;
+  xc_dot[1] = Xu_dot;
+  xc_dot[2] = Xv_dot;
   fill_diagnostics(diag, w, ue, ve, s1, s2, y.guarded);
-  diag.extra[0] = xc[1];
-  diag.extra[1] = xc[2];
+  diag.extra[0] = X1;
+  diag.extra[1] = X2;
   diag.extra[2] = y.b_raw;
   return {tau_u, 0.0, tau_r};
 }

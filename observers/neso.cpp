@@ -41,24 +41,35 @@ void Neso::evaluate(double, const VesselState& x, const double* xo, DisturbanceE
   const CosSin cs = heading_cos_sin(x.eta[2]);  // shared with the plant and controller of this stage
   const double c = cs.c, s = cs.s;
 
+  // Everything is computed into locals and stored at the end: xo_dot and est
+  // could alias the inputs as far as the compiler knows, so a store in between
+  // would force it to reload (or version) every input read after it. The
+  // arithmetic is the same, in the same order.
+  double z[eso::kStateSize];
+  for (int i = 0; i < eso::kStateSize; ++i) z[i] = xo[i];
+
   // fal (eq. 18) with its linear-branch divisor precomputed.
   const double delta = p_.fal_delta;
   double e1[3], chi2[3], z3_dot[3];
   for (int i = 0; i < 3; ++i) {
-    e1[i] = x.eta[i] - xo[i];
+    e1[i] = x.eta[i] - z[i];
     const bool linear = std::fabs(e1[i]) <= delta;
     chi2[i] = linear ? e1[i] / lin2_[i] : sig(e1[i], pow2_[i]);
     const double chi3 = linear ? e1[i] / lin3_[i] : sig(e1[i], pow3_[i]);
     z3_dot[i] = p_.gamma3[i] * chi3;  // eq. 17
   }
   double F1[3];
-  eso::f1_hat(m_, x, c, s, xo, F1);  // eq. 16-17
+  eso::f1_hat(m_, x, c, s, z, F1);  // eq. 16-17
+  double out[eso::kStateSize];
   for (int i = 0; i < 3; ++i) {
-    xo_dot[i] = xo[3 + i] + p_.gamma1[i] * e1[i];
-    xo_dot[3 + i] = xo[6 + i] + F1[i] + p_.gamma2[i] * chi2[i];
-    xo_dot[6 + i] = z3_dot[i];
+    out[i] = z[3 + i] + p_.gamma1[i] * e1[i];
+    out[3 + i] = z[6 + i] + F1[i] + p_.gamma2[i] * chi2[i];
+    out[6 + i] = z3_dot[i];
   }
-  eso::tau_d_hat(m_, x.nu[2], c, s, xo, z3_dot, paper_form_, est);
+  DisturbanceEstimate e;
+  eso::tau_d_hat(m_, x.nu[2], c, s, z, z3_dot, paper_form_, e);
+  for (int i = 0; i < eso::kStateSize; ++i) xo_dot[i] = out[i];
+  est = e;
 }
 
 void Neso::add_input(const VesselState& x, const Vec3& tau, const double*, double* xo_dot) const {
