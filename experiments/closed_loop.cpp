@@ -101,8 +101,29 @@ void ClosedLoop::derivative(double t, const StateVec& x, StateVec& dx, Sample* r
 }
 
 void ClosedLoop::derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
-  const Vec3 tau = control(in, x, dx, rec, info);
-  plant_derivative(in, x, tau, dx, info);
+  if (rec || info) {  // a node: recorded
+    const Vec3 tau = control(in, x, dx, rec, info);
+    plant_derivative(in, x, tau, dx, info);
+    return;
+  }
+  // An RK stage, nothing recorded: control() and plant_derivative() fused, the
+  // vessel state read once and the plant's derivative written straight into
+  // dx. The same calls with the same arguments, in the same order.
+  const VesselState vs = vessel_state(x);
+  const double* xo = x.data() + 6 + nc_;
+  double* const out = dx.data();
+  double* xo_dot = out + 6 + nc_;
+  DisturbanceEstimate est;
+  s_.observer->evaluate(in.t, vs, xo, est, xo_dot);
+  ControlDiagnostics diag;
+  const Vec3 tau = vessel_.apply_limits(s_.controller->compute(in.t, vs, in.ref, est, x.data() + 6, out + 6, diag));
+  s_.observer->add_input(vs, tau, xo, xo_dot);
+  Vec3 eta_dot, nu_dot;
+  vessel_.derivative(vs, tau, in.tau_d, eta_dot, nu_dot);
+  for (int i = 0; i < 3; ++i) {
+    out[i] = eta_dot[i];
+    out[3 + i] = nu_dot[i];
+  }
 }
 
 }  // namespace usv
