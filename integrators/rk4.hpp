@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "core/types.hpp"
 #include "integrators/integrator.hpp"
@@ -21,16 +22,12 @@ struct Rk4Workspace {
   }
 };
 
-// Advances x from t to t + h given k1 = f(t, x) (the caller evaluates the first
-// stage itself, so that it can record outputs from it).
-// The same step written into `out` (which may be x itself). The last stage is
-// evaluated at t_end, the time of the node the step ends at: t + h up to the
-// rounding of the caller's grid (a grid n dt gives t_end = (n + 1) dt, which
-// need not equal n dt + dt in the last bit), so that the next step's first
-// stage is at the same time and time-only inputs can be reused.
+namespace detail {
+
+// The step of rk4_step_to below for any vector type, its length known at run time.
 template <class F, class Vec>
-void rk4_step_to(F&& f, double t, double h, double t_end, const Vec& x, const Vec& k1, Rk4Workspace<Vec>& w,
-                 Vec& out) {
+void rk4_step_dynamic(F&& f, double t, double h, double t_end, const Vec& x, const Vec& k1, Rk4Workspace<Vec>& w,
+                      Vec& out) {
   const double h2 = 0.5 * h;
   const double tm = t + h2;
   w.tmp = x + h2 * k1;
@@ -40,6 +37,55 @@ void rk4_step_to(F&& f, double t, double h, double t_end, const Vec& x, const Ve
   w.tmp = x + h * w.k3;
   f(t_end, w.tmp, w.k4);
   out = x + (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
+}
+
+// The same step for a StateVec of length N, the vector updates on fixed-size
+// views: the same expressions, element by element in the same operation order
+// (bit-identical, tests/hot_path_test.cpp), without the run-time length checks
+// and loop counters of the dynamic-size form (the closed loop's 16 and 18
+// entries are 8 and 9 SSE2 packets).
+template <int N, class F>
+void rk4_step_fixed(F&& f, double t, double h, double t_end, const StateVec& x, const StateVec& k1,
+                    Rk4Workspace<StateVec>& w, StateVec& out) {
+  using V = Eigen::Matrix<double, N, 1>;
+  using In = Eigen::Map<const V>;
+  using Out = Eigen::Map<V>;
+  const double h2 = 0.5 * h;
+  const double tm = t + h2;
+  const In xs(x.data());
+  Out tmp(w.tmp.data());
+  tmp = xs + h2 * In(k1.data());
+  f(tm, w.tmp, w.k2);
+  tmp = xs + h2 * In(w.k2.data());
+  f(tm, w.tmp, w.k3);
+  tmp = xs + h * In(w.k3.data());
+  f(t_end, w.tmp, w.k4);
+  Out(out.data()) = xs + (h / 6.0) * (In(k1.data()) + 2.0 * In(w.k2.data()) + 2.0 * In(w.k3.data()) + In(w.k4.data()));
+}
+
+}  // namespace detail
+
+// Advances x from t to t + h given k1 = f(t, x) (the caller evaluates the first
+// stage itself, so that it can record outputs from it).
+// The same step written into `out` (which may be x itself; it and the
+// workspace have x's length). The last stage is
+// evaluated at t_end, the time of the node the step ends at: t + h up to the
+// rounding of the caller's grid (a grid n dt gives t_end = (n + 1) dt, which
+// need not equal n dt + dt in the last bit), so that the next step's first
+// stage is at the same time and time-only inputs can be reused.
+template <class F, class Vec>
+void rk4_step_to(F&& f, double t, double h, double t_end, const Vec& x, const Vec& k1, Rk4Workspace<Vec>& w,
+                 Vec& out) {
+  if constexpr (std::is_same_v<Vec, StateVec>) {
+    // The closed-loop lengths of the shipped plug-ins: 6 + 3 + 9 (binn_ntsm, ntsm
+    // with neso or leso) and 6 + 1 + 9 (smc, nftsm with neso or leso).
+    const auto n = x.size();
+    const bool sized = out.size() == n && k1.size() == n && w.tmp.size() == n && w.k2.size() == n &&
+                       w.k3.size() == n && w.k4.size() == n;
+    if (sized && n == 18) return detail::rk4_step_fixed<18>(f, t, h, t_end, x, k1, w, out);
+    if (sized && n == 16) return detail::rk4_step_fixed<16>(f, t, h, t_end, x, k1, w, out);
+  }
+  detail::rk4_step_dynamic(f, t, h, t_end, x, k1, w, out);
 }
 
 template <class F, class Vec>
