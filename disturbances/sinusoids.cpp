@@ -24,38 +24,60 @@ double SinusoidChannel::rate(double t) const {
 }
 
 SinusoidsDisturbance::SinusoidsDisturbance(std::array<SinusoidChannel, 3> ch) : ch_(std::move(ch)) {
-  for (int c = 0; c < 3; ++c)
+  std::vector<Angle> angles;
+  std::vector<TermRef> terms;
+  std::vector<bool> need_sin, need_cos;
+  for (int c = 0; c < 3; ++c) {
+    term_begin_[c] = static_cast<int>(terms.size());
+    bias_[c] = ch_[c].bias;
+    scale_[c] = ch_[c].scale;
     for (const auto& k : ch_[c].terms) {
       std::size_t a = 0;
-      while (a < angles_.size() && !(angles_[a].omega == k.omega && angles_[a].phase == k.phase)) ++a;
-      if (a == angles_.size()) angles_.push_back({k.omega, k.phase, false, false});
-      (k.cosine ? angles_[a].need_cos : angles_[a].need_sin) = true;
-      terms_[c].push_back({k.amplitude, static_cast<int>(a), k.cosine});
+      while (a < angles.size() && !(angles[a].omega == k.omega && angles[a].phase == k.phase)) ++a;
+      if (a == angles.size()) {
+        angles.push_back({k.omega, k.phase, kSinOnly});
+        need_sin.push_back(false);
+        need_cos.push_back(false);
+      }
+      (k.cosine ? need_cos : need_sin)[a] = true;
+      terms.push_back({k.amplitude, static_cast<int>(2 * a + (k.cosine ? 1 : 0))});
     }
+  }
+  term_begin_[3] = static_cast<int>(terms.size());
+  flat_ = angles.size() <= static_cast<std::size_t>(kMaxAngles) && terms.size() <= static_cast<std::size_t>(kMaxTerms);
+  if (!flat_) return;
+  n_angles_ = static_cast<int>(angles.size());
+  for (int a = 0; a < n_angles_; ++a) {
+    angles_[a] = angles[a];
+    angles_[a].need = need_sin[a] && need_cos[a] ? kBoth : need_sin[a] ? kSinOnly : kCosOnly;
+  }
+  for (std::size_t k = 0; k < terms.size(); ++k) terms_[k] = terms[k];
 }
 
 // The same sums as SinusoidChannel::eval, term by term in the same order, with
 // each distinct angle's sin and cos computed once (bit for bit the same values:
 // glibc's sincos is its sin and cos).
 Vec3 SinusoidsDisturbance::eval(double t) const {
-  if (angles_.size() > kMaxAngles) return {ch_[0].eval(t), ch_[1].eval(t), ch_[2].eval(t)};
-  double sn[kMaxAngles], cs[kMaxAngles];
-  for (std::size_t a = 0; a < angles_.size(); ++a) {
+  if (!flat_) return {ch_[0].eval(t), ch_[1].eval(t), ch_[2].eval(t)};
+  double val[2 * kMaxAngles];  // [sin, cos] of each angle, as needed
+  const int n = n_angles_;
+  for (int a = 0; a < n; ++a) {
     const Angle& g = angles_[a];
     const double th = g.omega * t + g.phase;
-    if (g.need_sin && g.need_cos) {
-      ::sincos(th, &sn[a], &cs[a]);  // glibc (g++ defines _GNU_SOURCE): one call for both
-    } else if (g.need_sin) {
-      sn[a] = std::sin(th);
+    double* v = val + 2 * a;
+    if (g.need == kBoth) {
+      ::sincos(th, &v[0], &v[1]);  // glibc (g++ defines _GNU_SOURCE): one call for both
+    } else if (g.need == kSinOnly) {
+      v[0] = std::sin(th);
     } else {
-      cs[a] = std::cos(th);
+      v[1] = std::cos(th);
     }
   }
   Vec3 out;
   for (int c = 0; c < 3; ++c) {
     double sum = 0.0;
-    for (const TermRef& k : terms_[c]) sum += k.amplitude * (k.cosine ? cs[k.angle] : sn[k.angle]);
-    out[c] = ch_[c].bias + ch_[c].scale * sum;
+    for (int k = term_begin_[c]; k < term_begin_[c + 1]; ++k) sum += terms_[k].amplitude * val[terms_[k].slot];
+    out[c] = bias_[c] + scale_[c] * sum;
   }
   return out;
 }

@@ -39,20 +39,28 @@ class SinusoidsDisturbance final : public Disturbance {
   std::array<SinusoidChannel, 3> ch_;
   // eval(): the distinct angles omega t + phase over all terms (the paper's
   // eq. 49 has sin 0.5t in tau_dr and cos 0.5t in tau_du: one sincos for both),
-  // each with the functions some term needs; terms_[c] indexes them. Built once;
-  // up to kMaxAngles angles, beyond which eval() falls back to term by term.
+  // each with the functions some term needs, and the terms of the three
+  // channels in order, each reading one slot of the per-angle values
+  // (2 angle + 0 for its sine, + 1 for its cosine). Built once, in flat
+  // fixed-size arrays (no pointer chasing or size recomputation per call); up
+  // to kMaxAngles angles and kMaxTerms terms, beyond which eval() falls back to
+  // term by term.
+  enum Need : int { kSinOnly, kCosOnly, kBoth };
   struct Angle {
-    double omega, phase;
-    bool need_sin, need_cos;
+    double omega = 0, phase = 0;
+    Need need = kSinOnly;
   };
   struct TermRef {
-    double amplitude;
-    int angle;
-    bool cosine;
+    double amplitude = 0;
+    int slot = 0;
   };
-  static constexpr std::size_t kMaxAngles = 16;
-  std::vector<Angle> angles_;
-  std::array<std::vector<TermRef>, 3> terms_;
+  static constexpr int kMaxAngles = 16, kMaxTerms = 32;
+  bool flat_ = false;  // the terms fit the arrays below
+  int n_angles_ = 0;
+  std::array<Angle, kMaxAngles> angles_{};
+  std::array<TermRef, kMaxTerms> terms_{};
+  std::array<int, 4> term_begin_{};  // channel c: terms_[term_begin_[c], term_begin_[c + 1])
+  std::array<double, 3> bias_{}, scale_{};
 };
 
 class NoDisturbance final : public Disturbance {
