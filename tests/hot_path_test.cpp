@@ -11,6 +11,11 @@
 //  - The closed-loop derivative through TimeInputCache and the heading memo
 //    equals the plain ClosedLoop::derivative(t, ...) bit for bit at recorded
 //    states, whatever was evaluated before.
+//  - ClosedLoop::derivative's fused RK-stage path (nothing recorded) equals the
+//    recorded node path, control() then plant_derivative(), bit for bit.
+//  - rk4_step_to's fixed-size updates (lengths 16 and 18) equal the dynamic-size
+//    step bit for bit; SinusoidsDisturbance's term-by-term fallback (beyond its
+//    flat arrays) equals the channel sums.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,6 +30,7 @@
 #include "disturbances/sinusoids.hpp"
 #include "experiments/bench_states.hpp"
 #include "experiments/closed_loop.hpp"
+#include "integrators/rk4.hpp"
 
 namespace usv {
 namespace {
@@ -207,6 +213,73 @@ TEST(HotPathClosedLoop, CachedInputsAndMemoisedHeadingGiveThePlainDerivativeBitF
       EXPECT_TRUE(same_bits(in.ref.xd, fresh.ref.xd) && same_bits(in.ref.yd2, fresh.ref.yd2));
       for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(in.tau_d[c], fresh.tau_d[c]));
     }
+  }
+}
+
+TEST(HotPathClosedLoop, FusedStageDerivativeEqualsTheRecordedNodePathBitForBit) {
+  for (const char* name : {"paper_straight", "paper_circle"}) {
+    json j = paper_scenario_json(name);
+    j["simulation"]["t_final"] = 10.0;
+    const BenchLoop bl(j);
+    const ClosedLoop& loop = *bl.loop;
+    const RecordedStates rs = record_states(loop, 50);
+    ASSERT_GT(rs.size(), 10u) << name;
+    StateVec stage(loop.size()), node(loop.size()), parts(loop.size());
+    for (std::size_t i = 0; i < rs.size(); ++i) {
+      const double t = rs.t[i];
+      const StateVec& x = rs.x[i];
+      const TimeInputs in = loop.time_inputs(t);
+      stage.setConstant(std::numeric_limits<double>::quiet_NaN());  // every entry must be written
+      loop.derivative(in, x, stage);
+      StepInfo info;
+      loop.derivative(in, x, node, nullptr, &info);
+      parts.setZero();
+      const Vec3 tau = loop.control(in, x, parts);
+      loop.plant_derivative(in, x, tau, parts);
+      for (int k = 0; k < loop.size(); ++k) {
+        ASSERT_TRUE(same_bits(stage[k], node[k])) << name << " t=" << t << " entry " << k;
+        ASSERT_TRUE(same_bits(stage[k], parts[k])) << name << " t=" << t << " entry " << k;
+      }
+    }
+  }
+}
+
+// A nonlinear, state-coupled right-hand side, so that every stage matters.
+void test_rhs(double t, const StateVec& y, StateVec& dy) {
+  dy.resize(y.size());
+  for (int i = 0; i < y.size(); ++i) dy[i] = std::sin(t + y[i]) - 0.3 * y[(i + 1) % y.size()] * y[i];
+}
+
+TEST(HotPathRk4, FixedSizeUpdatesEqualTheDynamicSizeStepBitForBit) {
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> u(-3, 3);
+  for (int n : {16, 17, 18}) {  // 17: the dynamic form itself
+    for (int trial = 0; trial < 200; ++trial) {
+      StateVec x(n), k1(n), fast(n), plain(n);
+      for (int i = 0; i < n; ++i) x[i] = u(g);
+      const double t = trial * 1e-3, h = 1e-3 * (1 + trial % 7);
+      test_rhs(t, x, k1);
+      Rk4Workspace<StateVec> w1(n), w2(n);
+      rk4_step_to(test_rhs, t, h, t + h, x, k1, w1, fast);
+      detail::rk4_step_dynamic(test_rhs, t, h, t + h, x, k1, w2, plain);
+      for (int i = 0; i < n; ++i) ASSERT_TRUE(same_bits(fast[i], plain[i])) << "n=" << n << " entry " << i;
+      StateVec y = x;  // in place (out is x itself)
+      rk4_step(test_rhs, t, h, y, k1, w1);
+      for (int i = 0; i < n; ++i) ASSERT_TRUE(same_bits(y[i], plain[i])) << "n=" << n << " in place, entry " << i;
+    }
+  }
+}
+
+TEST(HotPathDisturbance, TermByTermFallbackBeyondTheFlatArraysEqualsTheChannelSums) {
+  std::array<SinusoidChannel, 3> ch;
+  for (int k = 0; k < 20; ++k) ch[k % 3].terms.push_back({1.0 + k, 0.05 * (k + 1), 0.1 * k, k % 2 == 0});
+  ch[1].bias = -2.0;
+  ch[2].scale = 1e3;
+  const SinusoidsDisturbance d(ch);  // 20 distinct angles: more than the flat arrays hold
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = i * 0.137;
+    const Vec3 v = d.eval(t);
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(v[c], ch[c].eval(t))) << "t=" << t << " channel " << c;
   }
 }
 
