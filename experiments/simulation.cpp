@@ -8,7 +8,9 @@
 #include <limits>
 #include <memory>
 
+
 #include "experiments/closed_loop.hpp"
+#include "experiments/state_checks.hpp"
 #include "integrators/integrator.hpp"
 #include "integrators/sampled_data.hpp"
 
@@ -22,10 +24,7 @@ using Clock = std::chrono::steady_clock;
 int divergence_index(const StateVec& x, double bound) {
   // Fast path, once per step: |x_i| <= min(bound, DBL_MAX) is false exactly for
   // NaN, inf and beyond-bound entries.
-  const double lim = std::min(bound, std::numeric_limits<double>::max());
-  bool ok = true;
-  for (int i = 0; i < x.size(); ++i) ok &= std::fabs(x[i]) <= lim;
-  if (ok) return -1;
+  if (all_within(x, std::min(bound, std::numeric_limits<double>::max()))) return -1;
   for (int i = 0; i < x.size(); ++i)
     if (!std::isfinite(x[i]) || std::fabs(x[i]) > bound) return i;
   return -1;
@@ -201,7 +200,7 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
   auto visit_node = [&](double t, const StateVec& x) {
     const bool record = out.pending() && out.time() == t;
     model->node(t, x, f, info, record ? &smp : nullptr, stepper->finished());
-    if (!info.command_finite || !f.allFinite()) {
+    if (!info.command_finite || !all_finite(f)) {
       mark_diverged(st, t, "control input or state derivative is not finite");
       return false;
     }
