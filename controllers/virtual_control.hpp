@@ -42,12 +42,10 @@ struct VirtualLaw {
 
 // The brackets of eq. 38 as a template, so that the same expression gives omega
 // in double and omega' by forward-mode automatic differentiation.
+// Given L2 = xe^2 + ye^2 + D and L = sqrt(L2) (virtual_law has them already).
 template <class T>
 void eq38_brackets(const T& xe, const T& ye, const T& xe_dot, const T& ye_dot, const T& xd2,
-                   const T& yd2, const VirtualLawGains& p, T& ax_dot, T& ay_dot) {
-  using std::sqrt;
-  const T L2 = xe * xe + ye * ye + p.D;
-  const T L = sqrt(L2);
+                   const T& yd2, const VirtualLawGains& p, const T& L2, const T& L, T& ax_dot, T& ay_dot) {
   const T L3 = L2 * L;
   if (p.cross == CrossGains::corrected) {  // docs/mathematics.md section 2
     ax_dot = xd2 - p.k1 * ((1.0 / L - xe * xe / L3) * xe_dot - xe * ye / L3 * ye_dot);
@@ -56,6 +54,15 @@ void eq38_brackets(const T& xe, const T& ye, const T& xe_dot, const T& ye_dot, c
     ax_dot = xd2 - p.k1 * (1.0 / L - xe * xe / L3) * xe_dot + p.k2 * (xe * ye / L3) * ye_dot;
     ay_dot = yd2 - p.k2 * (1.0 / L - ye * ye / L3) * ye_dot + p.k1 * (xe * ye / L3) * xe_dot;
   }
+}
+
+template <class T>
+void eq38_brackets(const T& xe, const T& ye, const T& xe_dot, const T& ye_dot, const T& xd2,
+                   const T& yd2, const VirtualLawGains& p, T& ax_dot, T& ay_dot) {
+  using std::sqrt;
+  const T L2 = xe * xe + ye * ye + p.D;
+  const T L = sqrt(L2);
+  eq38_brackets(xe, ye, xe_dot, ye_dot, xd2, yd2, p, L2, L, ax_dot, ay_dot);
 }
 
 inline VirtualLaw virtual_law(const VirtualLawGains& p, const VesselState& x, const RefPoint& ref) {
@@ -68,12 +75,13 @@ inline VirtualLaw virtual_law(const VirtualLawGains& p, const VesselState& x, co
   w.ye = x.eta[1] - ref.yd;
   w.xe_dot = u * w.c - v * w.s - ref.xd1;
   w.ye_dot = u * w.s + v * w.c - ref.yd1;
-  w.L = std::sqrt(w.xe * w.xe + w.ye * w.ye + p.D);
+  const double L2 = w.xe * w.xe + w.ye * w.ye + p.D;
+  w.L = std::sqrt(L2);  // one sqrt for Lambda and eq. 38 (the same value eq38_brackets would compute)
   w.ax = ref.xd1 - p.k1 * w.xe / w.L;
   w.ay = ref.yd1 - p.k2 * w.ye / w.L;
   w.alpha_u = w.c * w.ax + w.s * w.ay;
   w.alpha_v = -w.s * w.ax + w.c * w.ay;
-  eq38_brackets(w.xe, w.ye, w.xe_dot, w.ye_dot, ref.xd2, ref.yd2, p, w.ax_dot, w.ay_dot);
+  eq38_brackets(w.xe, w.ye, w.xe_dot, w.ye_dot, ref.xd2, ref.yd2, p, L2, w.L, w.ax_dot, w.ay_dot);
   w.omega = w.c * w.ay_dot - w.s * w.ax_dot;
   w.alpha_u_dot = r * w.alpha_v + w.c * w.ax_dot + w.s * w.ay_dot;
   w.alpha_v_dot = -r * w.alpha_u + w.omega;
