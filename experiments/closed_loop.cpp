@@ -22,10 +22,14 @@ StateVec ClosedLoop::initial_state() const {
 
 TimeInputs ClosedLoop::time_inputs(double t) const {
   TimeInputs in;
-  in.t = t;
-  in.ref = s_.reference->eval(t);
-  in.tau_d = s_.disturbance->eval(t);
+  time_inputs(t, in);
   return in;
+}
+
+void ClosedLoop::time_inputs(double t, TimeInputs& out) const {
+  out.t = t;
+  out.ref = s_.reference->eval(t);
+  out.tau_d = s_.disturbance->eval(t);
 }
 
 Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {

@@ -36,6 +36,7 @@ class ClosedLoop {
   void derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec = nullptr,
                   StepInfo* info = nullptr) const;
   TimeInputs time_inputs(double t) const;
+  void time_inputs(double t, TimeInputs& out) const;  // the same, written into `out`
 
   // Sampled-data pieces: the controller/observer evaluated at a sample instant
   // (their state derivatives written into dx), and the vessel alone under a held input.
@@ -68,7 +69,7 @@ class TimeInputCache {
     std::uint64_t bits;
     std::memcpy(&bits, &t, sizeof bits);
     if (!valid_ || bits != bits_) {
-      in_ = loop_.time_inputs(t);
+      loop_.time_inputs(t, in_);
       bits_ = bits;
       valid_ = true;
     }
