@@ -16,6 +16,9 @@
 //  - rk4_step_to's fixed-size updates (lengths 16 and 18) equal the dynamic-size
 //    step bit for bit; SinusoidsDisturbance's term-by-term fallback (beyond its
 //    flat arrays) equals the channel sums.
+//  - experiments/state_checks.hpp: the SSE2 run-loop checks equal the scalar
+//    predicates (|x_i| <= lim for all i; allFinite) on NaN, inf, bounds, every
+//    length and every position of the offending entry.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,6 +33,7 @@
 #include "disturbances/sinusoids.hpp"
 #include "experiments/bench_states.hpp"
 #include "experiments/closed_loop.hpp"
+#include "experiments/state_checks.hpp"
 #include "integrators/rk4.hpp"
 
 namespace usv {
@@ -280,6 +284,30 @@ TEST(HotPathDisturbance, TermByTermFallbackBeyondTheFlatArraysEqualsTheChannelSu
     const double t = i * 0.137;
     const Vec3 v = d.eval(t);
     for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(v[c], ch[c].eval(t))) << "t=" << t << " channel " << c;
+  }
+}
+
+TEST(HotPathStateChecks, VectorisedChecksEqualTheScalarPredicates) {
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const double big = std::numeric_limits<double>::max();
+  const double lim = 1e6;
+  for (int n = 0; n <= 21; ++n) {
+    for (int pos = 0; pos < std::max(n, 1); ++pos) {
+      for (double bad : {0.5, -0.5, lim, -lim, std::nextafter(lim, inf), -std::nextafter(lim, inf), 1e300, -big,
+                         inf, -inf, nan, -nan}) {
+        StateVec x = StateVec::Constant(n, 0.25);
+        if (n > 0) x[pos] = bad;
+        bool within = true, finite = true;
+        for (int i = 0; i < n; ++i) {
+          within &= std::fabs(x[i]) <= lim;
+          finite &= std::isfinite(x[i]);
+        }
+        EXPECT_EQ(all_within(x, lim), within) << "n=" << n << " pos=" << pos << " value " << bad;
+        EXPECT_EQ(all_finite(x), finite) << "n=" << n << " pos=" << pos << " value " << bad;
+        EXPECT_EQ(all_finite(x), x.allFinite()) << "n=" << n << " pos=" << pos << " value " << bad;
+        EXPECT_EQ(all_within(x, big), x.allFinite()) << "n=" << n << " pos=" << pos << " value " << bad;
+      }
+    }
   }
 }
 
