@@ -35,6 +35,8 @@ BinnNtsm::BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::s
   surge_reach_pow_ = Power(2 * p_.q1 - p_.p1, p_.q1);
   surge_reach_coef_ = p_.q1 / (p_.beta1 * p_.p1);  // eq. 31: (1/beta1)(q1/p1)
   yaw_pow_ = Power(p_.p2, p_.q2);
+  surge_5_3_ = 3 * p_.p1 == 5 * p_.q1;  // then 2 - p1/q1 = 1/3
+  yaw_5_3_ = 3 * p_.p2 == 5 * p_.q2;
   yaw_reach_pow_ = Power(2 * p_.q2 - p_.p2, p_.q2);
   yaw_reach_coef_ = p_.eq42_coefficient == "paper" ? p_.beta2 * p_.q2 / p_.p2    // eq. 42 as printed
                                                    : p_.q2 / (p_.beta2 * p_.p2);  // docs/mathematics.md section 5
@@ -86,14 +88,15 @@ Vec3 BinnNtsm::compute(double, const VesselState& x, const RefPoint& ref, const 
 
   // Surge, eq. 27 and 31 (alpha_u' := Xu' unless exact).
   const double alpha_u_dot = mode_ == DerivativeMode::exact ? w.alpha_u_dot : Xu_dot;
-  const SigPair su = sig_pair(ue, surge_pow_, surge_reach_pow_);  // sig^(p1/q1), sig^(2 - p1/q1)
+  const SigPair su = surge_5_3_ ? sig_pair_5_3(ue)  // sig^(p1/q1), sig^(2 - p1/q1)
+                                : sig_pair(ue, surge_pow_, surge_reach_pow_);
   const double s1 = xi + p_.beta1 * su.first;
   const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - m11 * surge_reach_coef_ * su.second -
                        p_.lambda1 * sat(s1, p_.sat_delta) - dh.tau_d_hat[0];
 
   // Yaw, eq. 36-43 (omega' := Xv' unless exact).
   const YawChannel y = yaw_channel(model_, x, w, dh, tau_u, p_.b_min);
-  const SigPair sy = sig_pair(y.ve_dot, yaw_pow_, yaw_reach_pow_);
+  const SigPair sy = yaw_5_3_ ? sig_pair_5_3(y.ve_dot) : sig_pair(y.ve_dot, yaw_pow_, yaw_reach_pow_);
   const double s2 = ve + p_.beta2 * sy.first;
   const double omega_dot = mode_ == DerivativeMode::exact ? omega_rate(law_, x, ref, w, y.u_dot, y.v_dot) : Xv_dot;
   const double h = yaw_h(y, model_, x, w, dh, alpha_u_dot, omega_dot,

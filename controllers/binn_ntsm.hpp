@@ -73,6 +73,7 @@ class BinnNtsm final : public Controller {
   // for q = 3, core/power.hpp), and the reaching coefficients (eq. 31:
   // q1/(beta1 p1); eq. 42).
   Power surge_pow_, surge_reach_pow_, yaw_pow_, yaw_reach_pow_;
+  bool surge_5_3_, yaw_5_3_;  // p/q = 5/3 (the paper's): sig_pair_5_3, no dispatch on the forms
   double surge_reach_coef_, yaw_reach_coef_;
 };
 

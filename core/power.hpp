@@ -147,4 +147,16 @@ inline SigPair sig_pair(double x, const Power& a, const Power& b) {
   return x > 0 ? SigPair{ya, yb} : SigPair{-ya, -yb};
 }
 
+// sig_pair(x, Power(5, 3), Power(1, 3)) without the dispatch on the forms: the
+// paper's p/q = 5/3 and 2 - p/q = 1/3 (binn_ntsm, both surfaces). The same
+// operations (r = cbrt_positive(|x|), |x| r^2 and r), bit for bit
+// (tests/hot_path_test.cpp).
+inline SigPair sig_pair_5_3(double x) {
+  if (x == 0.0) return {};
+  const double ax = std::fabs(x);
+  const double r = cbrt_positive(ax);
+  const double ya = ax * (r * r), yb = r;
+  return x > 0 ? SigPair{ya, yb} : SigPair{-ya, -yb};
+}
+
 }  // namespace usv
