@@ -3,7 +3,8 @@
 // replaces, or against long double where the plain form itself rounds.
 //  - core/power.hpp: Power's sqrt/cbrt forms of |x|^a within a few ulp of the
 //    exact power (powl), std::pow bit for bit where it falls back to it;
-//    cbrt_positive within 1 ulp of cbrtl; sig(x, Power) and sig_pair.
+//    cbrt_positive within 1 ulp of cbrtl; sig(x, Power) and sig_pair;
+//    sig_pair_5_3 equals sig_pair with Power(5, 3), Power(1, 3) bit for bit.
 //  - core/math.hpp: heading_cos_sin is std::cos/std::sin bit for bit whatever
 //    the memo held before.
 //  - SinusoidsDisturbance::eval (one sincos per distinct angle) equals the
@@ -308,6 +309,19 @@ TEST(HotPathStateChecks, VectorisedChecksEqualTheScalarPredicates) {
         EXPECT_EQ(all_within(x, big), x.allFinite()) << "n=" << n << " pos=" << pos << " value " << bad;
       }
     }
+  }
+}
+
+TEST(HotPathPower, SigPairFiveThirdsEqualsTheDispatchedSigPairBitForBit) {
+  const Power a(5, 3), b(1, 3);
+  std::vector<double> xs = sweep_inputs();
+  const std::size_t n = xs.size();
+  for (std::size_t i = 0; i < n; ++i) xs.push_back(-xs[i]);
+  xs.push_back(-0.0);
+  for (double x : xs) {
+    const SigPair fast = sig_pair_5_3(x), plain = sig_pair(x, a, b);
+    EXPECT_TRUE(same_bits(fast.first, plain.first)) << x;
+    EXPECT_TRUE(same_bits(fast.second, plain.second)) << x;
   }
 }
 
