@@ -51,6 +51,7 @@ void Neso::evaluate(double, const VesselState& x, const double* xo, DisturbanceE
   // fal (eq. 18) with its linear-branch divisor precomputed.
   const double delta = p_.fal_delta;
   double e1[3], chi2[3], z3_dot[3];
+#pragma GCC unroll 3  // three channels: e1, chi2, z3_dot stay in registers
   for (int i = 0; i < 3; ++i) {
     e1[i] = x.eta[i] - z[i];
     const bool linear = std::fabs(e1[i]) <= delta;
