@@ -3,7 +3,8 @@
 // replaces, or against long double where the plain form itself rounds.
 //  - core/power.hpp: Power's sqrt/cbrt forms of |x|^a within a few ulp of the
 //    exact power (powl), std::pow bit for bit where it falls back to it;
-//    cbrt_positive within 1 ulp of cbrtl; sig(x, Power) and sig_pair.
+//    cbrt_positive within 1 ulp of cbrtl; sig(x, Power) and sig_pair;
+//    sig_pair_5_3 equals sig_pair with Power(5, 3), Power(1, 3) bit for bit.
 //  - core/math.hpp: heading_cos_sin is std::cos/std::sin bit for bit whatever
 //    the memo held before.
 //  - SinusoidsDisturbance::eval (one sincos per distinct angle) equals the
@@ -11,6 +12,14 @@
 //  - The closed-loop derivative through TimeInputCache and the heading memo
 //    equals the plain ClosedLoop::derivative(t, ...) bit for bit at recorded
 //    states, whatever was evaluated before.
+//  - ClosedLoop::derivative's fused RK-stage path (nothing recorded) equals the
+//    recorded node path, control() then plant_derivative(), bit for bit.
+//  - rk4_step_to's fixed-size updates (lengths 16 and 18) equal the dynamic-size
+//    step bit for bit; SinusoidsDisturbance's term-by-term fallback (beyond its
+//    flat arrays) equals the channel sums.
+//  - experiments/state_checks.hpp: the SSE2 run-loop checks equal the scalar
+//    predicates (|x_i| <= lim for all i; allFinite) on NaN, inf, bounds, every
+//    length and every position of the offending entry.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,6 +34,8 @@
 #include "disturbances/sinusoids.hpp"
 #include "experiments/bench_states.hpp"
 #include "experiments/closed_loop.hpp"
+#include "experiments/state_checks.hpp"
+#include "integrators/rk4.hpp"
 
 namespace usv {
 namespace {
@@ -207,6 +218,110 @@ TEST(HotPathClosedLoop, CachedInputsAndMemoisedHeadingGiveThePlainDerivativeBitF
       EXPECT_TRUE(same_bits(in.ref.xd, fresh.ref.xd) && same_bits(in.ref.yd2, fresh.ref.yd2));
       for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(in.tau_d[c], fresh.tau_d[c]));
     }
+  }
+}
+
+TEST(HotPathClosedLoop, FusedStageDerivativeEqualsTheRecordedNodePathBitForBit) {
+  for (const char* name : {"paper_straight", "paper_circle"}) {
+    json j = paper_scenario_json(name);
+    j["simulation"]["t_final"] = 10.0;
+    const BenchLoop bl(j);
+    const ClosedLoop& loop = *bl.loop;
+    const RecordedStates rs = record_states(loop, 50);
+    ASSERT_GT(rs.size(), 10u) << name;
+    StateVec stage(loop.size()), node(loop.size()), parts(loop.size());
+    for (std::size_t i = 0; i < rs.size(); ++i) {
+      const double t = rs.t[i];
+      const StateVec& x = rs.x[i];
+      const TimeInputs in = loop.time_inputs(t);
+      stage.setConstant(std::numeric_limits<double>::quiet_NaN());  // every entry must be written
+      loop.derivative(in, x, stage);
+      StepInfo info;
+      loop.derivative(in, x, node, nullptr, &info);
+      parts.setZero();
+      const Vec3 tau = loop.control(in, x, parts);
+      loop.plant_derivative(in, x, tau, parts);
+      for (int k = 0; k < loop.size(); ++k) {
+        ASSERT_TRUE(same_bits(stage[k], node[k])) << name << " t=" << t << " entry " << k;
+        ASSERT_TRUE(same_bits(stage[k], parts[k])) << name << " t=" << t << " entry " << k;
+      }
+    }
+  }
+}
+
+// A nonlinear, state-coupled right-hand side, so that every stage matters.
+void test_rhs(double t, const StateVec& y, StateVec& dy) {
+  dy.resize(y.size());
+  for (int i = 0; i < y.size(); ++i) dy[i] = std::sin(t + y[i]) - 0.3 * y[(i + 1) % y.size()] * y[i];
+}
+
+TEST(HotPathRk4, FixedSizeUpdatesEqualTheDynamicSizeStepBitForBit) {
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> u(-3, 3);
+  for (int n : {16, 17, 18}) {  // 17: the dynamic form itself
+    for (int trial = 0; trial < 200; ++trial) {
+      StateVec x(n), k1(n), fast(n), plain(n);
+      for (int i = 0; i < n; ++i) x[i] = u(g);
+      const double t = trial * 1e-3, h = 1e-3 * (1 + trial % 7);
+      test_rhs(t, x, k1);
+      Rk4Workspace<StateVec> w1(n), w2(n);
+      rk4_step_to(test_rhs, t, h, t + h, x, k1, w1, fast);
+      detail::rk4_step_dynamic(test_rhs, t, h, t + h, x, k1, w2, plain);
+      for (int i = 0; i < n; ++i) ASSERT_TRUE(same_bits(fast[i], plain[i])) << "n=" << n << " entry " << i;
+      StateVec y = x;  // in place (out is x itself)
+      rk4_step(test_rhs, t, h, y, k1, w1);
+      for (int i = 0; i < n; ++i) ASSERT_TRUE(same_bits(y[i], plain[i])) << "n=" << n << " in place, entry " << i;
+    }
+  }
+}
+
+TEST(HotPathDisturbance, TermByTermFallbackBeyondTheFlatArraysEqualsTheChannelSums) {
+  std::array<SinusoidChannel, 3> ch;
+  for (int k = 0; k < 20; ++k) ch[k % 3].terms.push_back({1.0 + k, 0.05 * (k + 1), 0.1 * k, k % 2 == 0});
+  ch[1].bias = -2.0;
+  ch[2].scale = 1e3;
+  const SinusoidsDisturbance d(ch);  // 20 distinct angles: more than the flat arrays hold
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = i * 0.137;
+    const Vec3 v = d.eval(t);
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(v[c], ch[c].eval(t))) << "t=" << t << " channel " << c;
+  }
+}
+
+TEST(HotPathStateChecks, VectorisedChecksEqualTheScalarPredicates) {
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const double big = std::numeric_limits<double>::max();
+  const double lim = 1e6;
+  for (int n = 0; n <= 21; ++n) {
+    for (int pos = 0; pos < std::max(n, 1); ++pos) {
+      for (double bad : {0.5, -0.5, lim, -lim, std::nextafter(lim, inf), -std::nextafter(lim, inf), 1e300, -big,
+                         inf, -inf, nan, -nan}) {
+        StateVec x = StateVec::Constant(n, 0.25);
+        if (n > 0) x[pos] = bad;
+        bool within = true, finite = true;
+        for (int i = 0; i < n; ++i) {
+          within &= std::fabs(x[i]) <= lim;
+          finite &= std::isfinite(x[i]);
+        }
+        EXPECT_EQ(all_within(x, lim), within) << "n=" << n << " pos=" << pos << " value " << bad;
+        EXPECT_EQ(all_finite(x), finite) << "n=" << n << " pos=" << pos << " value " << bad;
+        EXPECT_EQ(all_finite(x), x.allFinite()) << "n=" << n << " pos=" << pos << " value " << bad;
+        EXPECT_EQ(all_within(x, big), x.allFinite()) << "n=" << n << " pos=" << pos << " value " << bad;
+      }
+    }
+  }
+}
+
+TEST(HotPathPower, SigPairFiveThirdsEqualsTheDispatchedSigPairBitForBit) {
+  const Power a(5, 3), b(1, 3);
+  std::vector<double> xs = sweep_inputs();
+  const std::size_t n = xs.size();
+  for (std::size_t i = 0; i < n; ++i) xs.push_back(-xs[i]);
+  xs.push_back(-0.0);
+  for (double x : xs) {
+    const SigPair fast = sig_pair_5_3(x), plain = sig_pair(x, a, b);
+    EXPECT_TRUE(same_bits(fast.first, plain.first)) << x;
+    EXPECT_TRUE(same_bits(fast.second, plain.second)) << x;
   }
 }
 
