@@ -7,6 +7,8 @@ script (.NAME.tmpPID) the next time a command takes the folder."""
 import os
 import signal
 import sys
+import threading
+import time
 
 # Exit statuses that usvbench turns into its warning (experiments/figures.cpp); the
 # reason itself is the last line the script writes to stderr.
@@ -15,6 +17,29 @@ EXIT_IO = 4             # a result file cannot be read or a figure cannot be wri
 EXIT_BAD_RESULTS = 5    # the result files do not hold what the script expects
 
 NAME = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else "plot"
+
+def _stop(signum, _frame):
+    sys.exit(128 + signum)  # unwinds through the finally clauses below
+
+
+signal.signal(signal.SIGINT, _stop)
+signal.signal(signal.SIGTERM, _stop)
+
+# If usvbench itself is killed (SIGKILL: it cannot stop its child), the script
+# notices that its parent changed within half a second and stops as on SIGTERM,
+# so nothing keeps drawing into a folder whose lock is gone.
+_PARENT = os.getppid()
+
+
+def _watch_parent():
+    while True:
+        time.sleep(0.5)
+        if os.getppid() != _PARENT:
+            os.kill(os.getpid(), signal.SIGTERM)
+            return
+
+
+threading.Thread(target=_watch_parent, daemon=True).start()
 
 try:
     import matplotlib
@@ -27,13 +52,6 @@ except ImportError as e:
           file=sys.stderr)
     sys.exit(EXIT_NO_MATPLOTLIB)
 
-
-def _stop(signum, _frame):
-    sys.exit(128 + signum)  # unwinds through the finally clauses below
-
-
-signal.signal(signal.SIGINT, _stop)
-signal.signal(signal.SIGTERM, _stop)
 
 
 def save_figure(fig, fig_dir, name, dpi):

@@ -174,6 +174,28 @@ TEST_F(CliTest, SigintWhileDrawingExits130KeepsResultsAndLeavesNoDrawingProcess)
   EXPECT_FALSE(fs::exists(mc / ".usvbench.lock"));
 }
 
+TEST_F(CliTest, AKilledUsvbenchLeavesNoPlottingScriptBehind) {
+  const std::string sw = tiny_sweep(root_, 2, 1);
+  const fs::path mc = root_ / "mc";
+  ASSERT_EQ(run({"montecarlo", sw, "--out", mc.string(), "--no-figures"}).exit_code, 0);
+  // A matplotlib whose import takes 20 s: the script is still starting when usvbench is killed.
+  const fs::path fake = root_ / "slowmpl" / "matplotlib";
+  fs::create_directories(fake);
+  write_text(fake / "__init__.py", "import time\ntime.sleep(20)\nraise ImportError('slow')\n");
+  ::setenv("PYTHONPATH", (root_ / "slowmpl").c_str(), 1);
+  const pid_t p = spawn_usvbench({"figures", mc.string()}, root_ / "f.out", root_ / "f.err");
+  ::unsetenv("PYTHONPATH");
+  ASSERT_GT(p, 0);
+  ASSERT_TRUE(wait_until([&] { return !processes_mentioning("plot_montecarlo.py").empty(); }, 20))
+      << "the figure script never started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(p, SIGKILL);  // usvbench can neither clean up nor stop its child
+  EXPECT_EQ(wait_for(p, 30), -SIGKILL);
+  // The script checks its parent every 0.5 s; without that it would sleep on for 20 s.
+  EXPECT_TRUE(wait_until([&] { return processes_mentioning(mc.string()).empty(); }, 5))
+      << "the plotting script outlived its killed parent by more than 5 s";
+}
+
 TEST(ResultKind, EachCommandsFolderIsRecognisedByItsFiles) {
   const fs::path root = fs::temp_directory_path() / ("usvbench_kind_" + std::to_string(::getpid()));
   fs::remove_all(root);
