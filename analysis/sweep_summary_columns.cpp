@@ -146,17 +146,34 @@ SweepSummary summarise_sweep_columns(const std::vector<std::string>& configs, st
                                     metrics.begin() + static_cast<std::ptrdiff_t>(last));
     loaded.assign(batch.size(), {});
     cols.load(batch, loaded);
-    for (std::size_t k = 0; k < batch.size(); ++k) {
-      const std::vector<double>& col = loaded[k];
+    for (const auto& col : loaded)
       if (col.size() != nc * nr) throw std::invalid_argument("summarise_sweep_columns: column size mismatch");
-      for (std::size_t c = 0; c < nc; ++c)
-        s.per_config[c].metrics[first + k] = metric_summary(batch[k], col.data() + c * nr, cols.status.data() + c * nr,
-                                                            nr, configs[c], master_seed, bootstrap);
-      for (std::size_t c = 1; c < nc; ++c)
-        s.paired[(c - 1) * metrics.size() + first + k] =
-            paired(c, batch[k], col.data() + c * nr, col.data(), cols.status.data() + c * nr, cols.status.data(), nr,
-                   configs, master_seed, bootstrap);
+    // Jobs: per metric of the batch, nc configuration summaries then nc - 1 paired
+    // comparisons. Each writes its own slot and draws its bootstrap from its own
+    // named stream, so the result does not depend on the thread count (OpenMP).
+    const long per_metric = static_cast<long>(2 * nc - 1);
+    const long jobs = static_cast<long>(batch.size()) * per_metric;
+    std::vector<std::string> errors(static_cast<std::size_t>(jobs));
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long j = 0; j < jobs; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j / per_metric), c = static_cast<std::size_t>(j % per_metric);
+      const std::vector<double>& col = loaded[k];
+      try {
+        if (c < nc)
+          s.per_config[c].metrics[first + k] = metric_summary(
+              batch[k], col.data() + c * nr, cols.status.data() + c * nr, nr, configs[c], master_seed, bootstrap);
+        else {
+          const std::size_t pc = c - nc + 1;  // configurations 1 .. nc - 1 against the reference
+          s.paired[(pc - 1) * metrics.size() + first + k] =
+              paired(pc, batch[k], col.data() + pc * nr, col.data(), cols.status.data() + pc * nr, cols.status.data(),
+                     nr, configs, master_seed, bootstrap);
+        }
+      } catch (const std::exception& e) {
+        errors[static_cast<std::size_t>(j)] = e.what();
+      }
     }
+    for (const auto& e : errors)
+      if (!e.empty()) throw std::runtime_error("summarise_sweep_columns: " + e);
   }
   adjust_paired_family(s);
   return s;

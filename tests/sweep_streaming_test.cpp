@@ -6,6 +6,8 @@
 // stays within a per-row bound far below what holding the rows would take.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -105,6 +107,14 @@ TEST(SweepStreaming, SummaryFromColumnsEqualsTheInMemorySummaryByteForByte) {
     const std::size_t n = summary_metrics().size();
     EXPECT_EQ(static_cast<std::size_t>(loads), (n + per_pass - 1) / per_pass);
   }
+  // The statistics of one pass run on OpenMP threads: the same bytes on 1, 2 and 3.
+  const int before = omp_get_max_threads();
+  for (int t : {1, 2, 3}) {
+    omp_set_num_threads(t);
+    EXPECT_EQ(files_of(summarise_sweep_columns(names, 99, b, columns_of(records, names.size(), runs), 100)), reference)
+        << t << " threads";
+  }
+  omp_set_num_threads(before);
 }
 
 TEST(SweepStreaming, MetricsPerPassFollowsTheBudget) {
