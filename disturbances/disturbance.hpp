@@ -10,12 +10,26 @@
 
 namespace usv {
 
+// A per-run evaluator of one disturbance (one thread, never shared) for times
+// that mostly advance on a fixed grid, e.g. RK4's stage times n dt, n dt + dt/2:
+// a family may carry state from one call to the next (sinusoids: the angle-
+// addition recurrence) and states how far its values may lie from eval(t).
+class DisturbanceGridEvaluator {
+ public:
+  virtual ~DisturbanceGridEvaluator() = default;
+  virtual Vec3 eval(double t) = 0;
+};
+
 class Disturbance {
  public:
   virtual ~Disturbance() = default;
   virtual Vec3 eval(double t) const = 0;
   virtual Vec3 rate(double t) const = 0;
   virtual json to_json() const = 0;  // resolved parameters, including "type"
+  // An evaluator for one run whose successive times are mostly `step` apart
+  // (it must handle any time, falling back to eval's computation); it refers to
+  // this disturbance, which must outlive it. nullptr: the family has none, use eval().
+  virtual std::unique_ptr<DisturbanceGridEvaluator> grid_evaluator(double /*step*/) const { return nullptr; }
 };
 
 // Random disturbance families draw from this seed (a pure function of the run).

@@ -73,6 +73,10 @@ Vec3 SinusoidsDisturbance::eval(double t) const {
       v[1] = std::cos(th);
     }
   }
+  return combine(val);
+}
+
+Vec3 SinusoidsDisturbance::combine(const double* val) const {
   Vec3 out;
   for (int c = 0; c < 3; ++c) {
     double sum = 0.0;
@@ -80,6 +84,45 @@ Vec3 SinusoidsDisturbance::eval(double t) const {
     out[c] = bias_[c] + scale_[c] * sum;
   }
   return out;
+}
+
+std::unique_ptr<DisturbanceGridEvaluator> SinusoidsDisturbance::grid_evaluator(double step) const {
+  if (!flat_ || !(step > 0) || !std::isfinite(step)) return nullptr;
+  return std::make_unique<SinusoidsGridEvaluator>(*this, step);
+}
+
+SinusoidsGridEvaluator::SinusoidsGridEvaluator(const SinusoidsDisturbance& d, double step) : d_(d), h_(step) {
+  for (int a = 0; a < d_.n_angles_; ++a) ::sincos(d_.angles_[a].omega * h_, &rot_[2 * a], &rot_[2 * a + 1]);
+}
+
+void SinusoidsGridEvaluator::anchor(double t) {
+  // sin and cos of every angle (the recurrence needs both): glibc's values, so
+  // that combine() gives eval(t) bit for bit here.
+  for (int a = 0; a < d_.n_angles_; ++a) {
+    const auto& g = d_.angles_[a];
+    ::sincos(g.omega * t + g.phase, &val_[2 * a], &val_[2 * a + 1]);
+  }
+  ta_ = t;
+  k_ = 0;
+  ++anchors_;
+}
+
+Vec3 SinusoidsGridEvaluator::eval(double t) {
+  const double next = ta_ + static_cast<double>(k_ + 1) * h_;
+  if (k_ + 1 < kReanchor && std::fabs(t - next) <= kTimeTol * (std::fabs(t) + h_)) {
+    const int n = d_.n_angles_;
+    for (int a = 0; a < n; ++a) {
+      const double s = val_[2 * a], c = val_[2 * a + 1];
+      const double sh = rot_[2 * a], ch = rot_[2 * a + 1];
+      val_[2 * a] = s * ch + c * sh;
+      val_[2 * a + 1] = c * ch - s * sh;
+    }
+    ++k_;
+    ++advances_;
+  } else {
+    anchor(t);
+  }
+  return d_.combine(val_);
 }
 Vec3 SinusoidsDisturbance::rate(double t) const { return {ch_[0].rate(t), ch_[1].rate(t), ch_[2].rate(t)}; }
 

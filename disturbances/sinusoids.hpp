@@ -34,8 +34,13 @@ class SinusoidsDisturbance final : public Disturbance {
   Vec3 eval(double t) const override;
   Vec3 rate(double t) const override;
   json to_json() const override;
+  // SinusoidsGridEvaluator below (nullptr beyond the flat arrays' capacity).
+  std::unique_ptr<DisturbanceGridEvaluator> grid_evaluator(double step) const override;
 
  private:
+  friend class SinusoidsGridEvaluator;
+  // The channel sums from the per-angle values val[2 a] = sin, val[2 a + 1] = cos.
+  Vec3 combine(const double* val) const;
   std::array<SinusoidChannel, 3> ch_;
   // eval(): the distinct angles omega t + phase over all terms (the paper's
   // eq. 49 has sin 0.5t in tau_dr and cos 0.5t in tau_du: one sincos for both),
@@ -61,6 +66,38 @@ class SinusoidsDisturbance final : public Disturbance {
   std::array<TermRef, kMaxTerms> terms_{};
   std::array<int, 4> term_begin_{};  // channel c: terms_[term_begin_[c], term_begin_[c + 1])
   std::array<double, 3> bias_{}, scale_{};
+};
+
+// Sinusoids on a fixed time grid: each distinct angle th = omega t + phase is
+// advanced from the previous call's time by the angle addition
+//   sin(th + omega h) = sin th cos(omega h) + cos th sin(omega h),
+//   cos(th + omega h) = cos th cos(omega h) - sin th sin(omega h)
+// (4 multiplications and 2 additions per angle instead of a glibc sincos, ~60
+// instructions) when the time is the next grid point t_a + (k + 1) h of the
+// latest anchor t_a (within kTimeTol relative, a few ulp of t: RK4 forms its
+// mid stage as n dt + dt/2, not as t_a + (k + 1) h); any other time, and every
+// kReanchor-th grid step, is an anchor: sin and cos evaluated directly (glibc,
+// then bit for bit eval(t)). Error against eval(t), per unit amplitude of a
+// term (derivation in tests/hot_path_test.cpp): below 1e-12 for the grids and
+// horizons of the scenarios (|omega h| <= 1, |omega t| <= 1e4).
+class SinusoidsGridEvaluator final : public DisturbanceGridEvaluator {
+ public:
+  static constexpr int kReanchor = 1024;        // grid steps between direct evaluations
+  static constexpr double kTimeTol = 16 * 2.220446049250313e-16;  // |t - t_grid| <= kTimeTol (|t| + h)
+  SinusoidsGridEvaluator(const SinusoidsDisturbance& d, double step);
+  Vec3 eval(double t) override;
+  long anchors() const { return anchors_; }  // direct evaluations so far
+  long advances() const { return advances_; }  // recurrence steps so far
+
+ private:
+  void anchor(double t);
+  const SinusoidsDisturbance& d_;
+  double h_;
+  double ta_ = 0.0;  // the latest anchor time
+  int k_ = kReanchor;  // grid steps since the anchor (kReanchor: none yet)
+  long anchors_ = 0, advances_ = 0;
+  double val_[2 * SinusoidsDisturbance::kMaxAngles] = {};  // [sin, cos] at ta_ + k_ h
+  double rot_[2 * SinusoidsDisturbance::kMaxAngles] = {};  // [sin, cos] of omega h
 };
 
 class NoDisturbance final : public Disturbance {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 
 #include "core/sample.hpp"
 #include "experiments/scenario.hpp"
@@ -61,23 +62,38 @@ class ClosedLoop {
 // The time inputs of the latest distinct time, for one run (one thread): RK4's
 // two mid stages share t + h/2, and its last stage is the next node, so a step
 // evaluates the reference and the disturbance twice instead of four times.
-// Keyed on the bits of t: a hit returns exactly what time_inputs(t) would.
+// Keyed on the bits of t: a hit returns exactly what the miss at t returned.
+// Without `grid_step` a miss is time_inputs(t), bit for bit. With grid_step > 0
+// (RK4: dt/2, the spacing of its distinct stage times) the disturbance comes
+// from its grid evaluator when the family has one (Disturbance::grid_evaluator:
+// sinusoids advance by the angle-addition recurrence, within the bound stated
+// there of eval(t)); the reference is always evaluated directly.
 class TimeInputCache {
  public:
-  explicit TimeInputCache(const ClosedLoop& loop) : loop_(loop) {}
+  explicit TimeInputCache(const ClosedLoop& loop, double grid_step = 0.0)
+      : loop_(loop),
+        dist_(grid_step > 0 ? loop.scenario().disturbance->grid_evaluator(grid_step) : nullptr) {}
   const TimeInputs& at(double t) {
     std::uint64_t bits;
     std::memcpy(&bits, &t, sizeof bits);
     if (!valid_ || bits != bits_) {
-      loop_.time_inputs(t, in_);
+      if (dist_) {
+        in_.t = t;
+        in_.ref = loop_.scenario().reference->eval(t);
+        in_.tau_d = dist_->eval(t);
+      } else {
+        loop_.time_inputs(t, in_);
+      }
       bits_ = bits;
       valid_ = true;
     }
     return in_;
   }
+  bool grid_evaluated() const { return dist_ != nullptr; }
 
  private:
   const ClosedLoop& loop_;
+  std::unique_ptr<DisturbanceGridEvaluator> dist_;  // nullptr: the disturbance's eval()
   TimeInputs in_;
   std::uint64_t bits_ = 0;
   bool valid_ = false;

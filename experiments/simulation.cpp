@@ -46,7 +46,11 @@ void mark_diverged(RunStatus& st, double t, std::string why) {
 // evaluation at a node, and the output sample at a dense-output instant.
 class LoopModel : public OdeSystem {
  public:
-  explicit LoopModel(const ClosedLoop& loop) : loop_(loop), scratch_(loop.size()), inputs_(loop) {}
+  // grid: the stepper's fixed grid (0: none); the distinct stage times of RK4
+  // are grid / 2 apart, on which the time inputs may use the disturbance's grid
+  // evaluator (TimeInputCache).
+  LoopModel(const ClosedLoop& loop, double grid)
+      : loop_(loop), scratch_(loop.size()), inputs_(loop, 0.5 * grid) {}
   // At the node (t, x): f = the derivative the next step starts from, info = the
   // node record, rec (if given) = the output sample there. `last`: no step follows.
   virtual void node(double t, const StateVec& x, StateVec& f, StepInfo& info, Sample* rec, bool last) = 0;
@@ -176,12 +180,12 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
   std::unique_ptr<LoopModel> model;
   std::unique_ptr<Stepper> stepper;
   if (sp.control_period > 0) {
-    model = std::make_unique<SampledModel>(loop);
     stepper = std::make_unique<SampledDataStepper>(integrator_settings(sp), sp.steps_per_control(), 6);
+    model = std::make_unique<SampledModel>(loop, stepper->grid());
   } else {
-    model = std::make_unique<ContinuousModel>(loop);
     stepper = integrator_registry().create(json{{"type", sp.integrator}}, "simulation", integrator_settings(sp),
                                            "rk4");
+    model = std::make_unique<ContinuousModel>(loop, stepper->grid());
   }
   stepper->initialise(*model, 0.0, x0);
   OutputSchedule out(sp, stepper->grid());
