@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "core/fast_sincos.hpp"
+
 namespace usv {
 
 inline double sign(double x) { return (x > 0) - (x < 0); }
@@ -33,10 +35,11 @@ inline double fal(double e, double a, double delta) {
 
 // eq. 7 / 29 / 39: X' = -A X + (B - X) f(in) - (D + X) g(in),
 // f = max(in, 0), g = max(-in, 0). X stays in [-D, B].
+// Only one of f, g is nonzero, so the rate is -A X + (B - X) in for in >= 0 and
+// -A X + (D + X) in otherwise: the same value (the dropped term is an exact
+// zero and -(D + X)(-in) = (D + X) in exactly), up to the sign of a zero result.
 inline double shunting_rate(double A, double B, double D, double X, double in) {
-  const double f = std::max(in, 0.0);
-  const double g = std::max(-in, 0.0);
-  return -A * X + (B - X) * f - (D + X) * g;
+  return -A * X + (in >= 0.0 ? B - X : D + X) * in;
 }
 
 // Steady state of eq. 7 for a constant input: X = (B f - D g) / (A + f + g).
@@ -48,26 +51,35 @@ inline double shunting_steady_state(double A, double B, double D, double in) {
 
 // cos(psi) and sin(psi) of a heading, memoised per thread on the bits of psi.
 // In one closed-loop stage the plant, the virtual law and the observer all
-// rotate by the same measured heading: the first asks libm (one sincos), the
-// others get the same two doubles back. Bit for bit std::cos(psi), std::sin(psi);
-// allocation-free and thread-safe (one memo per thread, constant-initialised).
+// rotate by the same measured heading: the first computes it (fast_sincos,
+// within ~1 ulp of the exact values, no libm call on |psi| <= 1e5; since the
+// third hot-path round no longer bit for bit std::cos, std::sin), the others
+// get the same two doubles back; allocation-free and thread-safe (one memo per thread, constant-initialised).
 struct CosSin {
   double c = 1.0, s = 0.0;
 };
+namespace detail {
+struct HeadingMemo {
+  std::uint64_t bits;
+  CosSin cs;
+};
+// The bits of psi = 0.0 with its exact cos and sin: a valid entry from the start.
+inline thread_local HeadingMemo heading_memo{0, CosSin{1.0, 0.0}};
+// The miss out of line: the ~50 instructions of fast_sincos once per stage,
+// while the hit stays a compare inlined into its callers (inlining the miss
+// too made virtual_law too large to be inlined into the controllers).
+[[gnu::noinline]] inline CosSin heading_cos_sin_miss(double psi, std::uint64_t bits) {
+  const SinCos sc = fast_sincos(psi);  // within ~1 ulp of cos, sin (core/fast_sincos.hpp)
+  heading_memo = HeadingMemo{bits, CosSin{sc.c, sc.s}};
+  return heading_memo.cs;
+}
+}  // namespace detail
+
 inline CosSin heading_cos_sin(double psi) {
-  struct Memo {
-    std::uint64_t bits;
-    CosSin cs;
-  };
-  // The bits of psi = 0.0 with its exact cos and sin: a valid entry from the start.
-  static thread_local Memo memo{0, CosSin{1.0, 0.0}};
   std::uint64_t bits;
   std::memcpy(&bits, &psi, sizeof bits);
-  if (bits != memo.bits) {
-    memo.bits = bits;
-    memo.cs = CosSin{std::cos(psi), std::sin(psi)};
-  }
-  return memo.cs;
+  if (bits != detail::heading_memo.bits) return detail::heading_cos_sin_miss(psi, bits);
+  return detail::heading_memo.cs;
 }
 
 inline bool is_odd_positive(int n) { return n > 0 && n % 2 == 1; }
