@@ -3,6 +3,10 @@
 
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace usv {
 
 double SinusoidChannel::eval(double t) const {
@@ -91,14 +95,25 @@ std::unique_ptr<DisturbanceGridEvaluator> SinusoidsDisturbance::grid_evaluator(d
   return std::make_unique<SinusoidsGridEvaluator>(*this, step);
 }
 
-SinusoidsGridEvaluator::SinusoidsGridEvaluator(const SinusoidsDisturbance& d, double step) : d_(d), h_(step) {
-  for (int a = 0; a < d_.n_angles_; ++a) ::sincos(d_.angles_[a].omega * h_, &rot_[2 * a], &rot_[2 * a + 1]);
+SinusoidsGridEvaluator::SinusoidsGridEvaluator(const SinusoidsDisturbance& d, double step)
+    : d_(d), h_(step), n_angles_(d.n_angles_), n_terms_(d.term_begin_[3]) {
+  for (int a = 0; a < n_angles_; ++a) {
+    double sh, ch;
+    ::sincos(d_.angles_[a].omega * h_, &sh, &ch);
+    rc_[2 * a] = rc_[2 * a + 1] = ch;
+    rs_[2 * a] = sh;
+    rs_[2 * a + 1] = -sh;
+  }
+  for (int c = 0; c < 3; ++c) {
+    bias_[c] = d_.bias_[c];
+    for (int k = d_.term_begin_[c]; k < d_.term_begin_[c + 1]; ++k)
+      terms_[k] = {d_.scale_[c] * d_.terms_[k].amplitude, d_.terms_[k].slot, c};
+  }
 }
 
-void SinusoidsGridEvaluator::anchor(double t) {
-  // sin and cos of every angle (the recurrence needs both): glibc's values, so
-  // that combine() gives eval(t) bit for bit here.
-  for (int a = 0; a < d_.n_angles_; ++a) {
+void SinusoidsGridEvaluator::anchor(double t) {  // noinline (header): eval stays a leaf
+  // sin and cos of every angle (the recurrence needs both), glibc's.
+  for (int a = 0; a < n_angles_; ++a) {
     const auto& g = d_.angles_[a];
     ::sincos(g.omega * t + g.phase, &val_[2 * a], &val_[2 * a + 1]);
   }
@@ -110,20 +125,31 @@ void SinusoidsGridEvaluator::anchor(double t) {
 Vec3 SinusoidsGridEvaluator::eval(double t) {
   const double next = ta_ + static_cast<double>(k_ + 1) * h_;
   if (k_ + 1 < kReanchor && std::fabs(t - next) <= kTimeTol * (std::fabs(t) + h_)) {
-    const int n = d_.n_angles_;
+    const int n = n_angles_;
+#if defined(__SSE2__)
+    for (int a = 0; a < n; ++a) {
+      const __m128d v = _mm_load_pd(val_ + 2 * a);  // [s, c]
+      const __m128d w = _mm_shuffle_pd(v, v, 1);      // [c, s]
+      _mm_store_pd(val_ + 2 * a,
+                   _mm_add_pd(_mm_mul_pd(v, _mm_load_pd(rc_ + 2 * a)), _mm_mul_pd(w, _mm_load_pd(rs_ + 2 * a))));
+    }
+#else
     for (int a = 0; a < n; ++a) {
       const double s = val_[2 * a], c = val_[2 * a + 1];
-      const double sh = rot_[2 * a], ch = rot_[2 * a + 1];
-      val_[2 * a] = s * ch + c * sh;
-      val_[2 * a + 1] = c * ch - s * sh;
+      val_[2 * a] = s * rc_[2 * a] + c * rs_[2 * a];
+      val_[2 * a + 1] = c * rc_[2 * a + 1] + s * rs_[2 * a + 1];
     }
+#endif
     ++k_;
     ++advances_;
   } else {
     anchor(t);
   }
-  return d_.combine(val_);
+  double out[3] = {bias_[0], bias_[1], bias_[2]};
+  for (int k = 0; k < n_terms_; ++k) out[terms_[k].channel] += terms_[k].weight * val_[terms_[k].slot];
+  return {out[0], out[1], out[2]};
 }
+
 Vec3 SinusoidsDisturbance::rate(double t) const { return {ch_[0].rate(t), ch_[1].rate(t), ch_[2].rate(t)}; }
 
 namespace {

@@ -72,14 +72,16 @@ class SinusoidsDisturbance final : public Disturbance {
 // advanced from the previous call's time by the angle addition
 //   sin(th + omega h) = sin th cos(omega h) + cos th sin(omega h),
 //   cos(th + omega h) = cos th cos(omega h) - sin th sin(omega h)
-// (4 multiplications and 2 additions per angle instead of a glibc sincos, ~60
-// instructions) when the time is the next grid point t_a + (k + 1) h of the
-// latest anchor t_a (within kTimeTol relative, a few ulp of t: RK4 forms its
-// mid stage as n dt + dt/2, not as t_a + (k + 1) h); any other time, and every
-// kReanchor-th grid step, is an anchor: sin and cos evaluated directly (glibc,
-// then bit for bit eval(t)). Error against eval(t), per unit amplitude of a
-// term (derivation in tests/hot_path_test.cpp): below 1e-12 for the grids and
-// horizons of the scenarios (|omega h| <= 1, |omega t| <= 1e4).
+// (one SSE2 lane pair per angle: 2 multiplications and an addition, instead of
+// a glibc sincos, ~90 instructions) when the time is the next grid point
+// t_a + (k + 1) h of the latest anchor t_a (within kTimeTol relative, a few ulp
+// of t: RK4 forms its mid stage as n dt + dt/2, not as t_a + (k + 1) h); any
+// other time, and every kReanchor-th grid step, is an anchor: sin and cos
+// evaluated directly (glibc). The channels are bias + sum_k (scale amplitude_k)
+// f_k, the products folded at construction. Error against eval(t), per unit of
+// a channel's scale sum_k |amplitude_k| (derivation in tests/hot_path_test.cpp):
+// below 1e-12 for |omega h| <= 1 and |t| <= 200 (grows with t through the time
+// tolerance: < 1e-11 for t <= 1e4), a few ulp at anchors.
 class SinusoidsGridEvaluator final : public DisturbanceGridEvaluator {
  public:
   static constexpr int kReanchor = 1024;        // grid steps between direct evaluations
@@ -90,14 +92,26 @@ class SinusoidsGridEvaluator final : public DisturbanceGridEvaluator {
   long advances() const { return advances_; }  // recurrence steps so far
 
  private:
-  void anchor(double t);
+  static constexpr int kMaxAngles = SinusoidsDisturbance::kMaxAngles, kMaxTerms = SinusoidsDisturbance::kMaxTerms;
+  [[gnu::noinline]] void anchor(double t);  // out of line: eval()'s recurrence path saves no registers
   const SinusoidsDisturbance& d_;
   double h_;
   double ta_ = 0.0;  // the latest anchor time
   int k_ = kReanchor;  // grid steps since the anchor (kReanchor: none yet)
+  int n_angles_ = 0, n_terms_ = 0;
   long anchors_ = 0, advances_ = 0;
-  double val_[2 * SinusoidsDisturbance::kMaxAngles] = {};  // [sin, cos] at ta_ + k_ h
-  double rot_[2 * SinusoidsDisturbance::kMaxAngles] = {};  // [sin, cos] of omega h
+  // Per angle a: val_ = [sin, cos] at ta_ + k_ h; rc_ = [cos, cos] and
+  // rs_ = [sin, -sin] of omega h, so that val <- val rc_ + swap(val) rs_.
+  alignas(16) double val_[2 * kMaxAngles] = {};
+  alignas(16) double rc_[2 * kMaxAngles] = {};
+  alignas(16) double rs_[2 * kMaxAngles] = {};
+  struct Term {
+    double weight;  // scale of its channel x amplitude
+    int slot;       // into val_
+    int channel;
+  };
+  Term terms_[kMaxTerms] = {};
+  double bias_[3] = {};
 };
 
 class NoDisturbance final : public Disturbance {
