@@ -38,6 +38,8 @@ BinnNtsm::BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::s
   surge_5_3_ = 3 * p_.p1 == 5 * p_.q1;  // then 2 - p1/q1 = 1/3
   yaw_5_3_ = 3 * p_.p2 == 5 * p_.q2;
   yaw_reach_pow_ = Power(2 * p_.q2 - p_.p2, p_.q2);
+  m11_surge_reach_coef_ = model_.m11 * surge_reach_coef_;
+  yaw_k_ = YawConstants(model_);
   yaw_reach_coef_ = p_.eq42_coefficient == "paper" ? p_.beta2 * p_.q2 / p_.p2    // eq. 42 as printed
                                                    : p_.q2 / (p_.beta2 * p_.p2);  // docs/mathematics.md section 5
 }
@@ -88,18 +90,26 @@ Vec3 BinnNtsm::compute(double, const VesselState& x, const RefPoint& ref, const 
 
   // Surge, eq. 27 and 31 (alpha_u' := Xu' unless exact).
   const double alpha_u_dot = mode_ == DerivativeMode::exact ? w.alpha_u_dot : Xu_dot;
-  const SigPair su = surge_5_3_ ? sig_pair_5_3(ue)  // sig^(p1/q1), sig^(2 - p1/q1)
-                                : sig_pair(ue, surge_pow_, surge_reach_pow_);
+  // ve' (yaw) does not depend on tau_u: with both surfaces at the paper's 5/3,
+  // the two cube roots in one SSE2 pass (sig_pair_5_3_two, bit for bit the two
+  // sig_pair_5_3 calls).
+  SigPair su, sy;
+  if (surge_5_3_ && yaw_5_3_) {
+    sig_pair_5_3_two(ue, yaw_v_dot(model_, x, dh) - w.alpha_v_dot, su, sy);
+  } else {
+    su = surge_5_3_ ? sig_pair_5_3(ue)  // sig^(p1/q1), sig^(2 - p1/q1)
+                    : sig_pair(ue, surge_pow_, surge_reach_pow_);
+  }
   const double s1 = xi + p_.beta1 * su.first;
-  const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - m11 * surge_reach_coef_ * su.second -
+  const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - m11_surge_reach_coef_ * su.second -
                        p_.lambda1 * sat(s1, p_.sat_delta) - dh.tau_d_hat[0];
 
   // Yaw, eq. 36-43 (omega' := Xv' unless exact).
   const YawChannel y = yaw_channel(model_, x, w, dh, tau_u, p_.b_min);
-  const SigPair sy = yaw_5_3_ ? sig_pair_5_3(y.ve_dot) : sig_pair(y.ve_dot, yaw_pow_, yaw_reach_pow_);
+  if (!(surge_5_3_ && yaw_5_3_)) sy = yaw_5_3_ ? sig_pair_5_3(y.ve_dot) : sig_pair(y.ve_dot, yaw_pow_, yaw_reach_pow_);
   const double s2 = ve + p_.beta2 * sy.first;
   const double omega_dot = mode_ == DerivativeMode::exact ? omega_rate(law_, x, ref, w, y.u_dot, y.v_dot) : Xv_dot;
-  const double h = yaw_h(y, model_, x, w, dh, alpha_u_dot, omega_dot,
+  const double h = yaw_h(y, model_, yaw_k_, x, w, dh, alpha_u_dot, omega_dot,
                          yaw_reach_coef_ * sy.second);  // eq. 42
   const double tau_r = -h / y.b - p_.lambda2 * sat(s2, p_.sat_delta) - dh.tau_d_hat[2];  // eq. 43
 

@@ -6,6 +6,7 @@
 
 #include "controllers/controller.hpp"
 #include "controllers/virtual_control.hpp"
+#include "controllers/yaw_channel.hpp"
 #include "core/power.hpp"
 
 namespace usv {
@@ -75,6 +76,8 @@ class BinnNtsm final : public Controller {
   Power surge_pow_, surge_reach_pow_, yaw_pow_, yaw_reach_pow_;
   bool surge_5_3_, yaw_5_3_;  // p/q = 5/3 (the paper's): sig_pair_5_3, no dispatch on the forms
   double surge_reach_coef_, yaw_reach_coef_;
+  double m11_surge_reach_coef_;  // m11 surge_reach_coef_ (the product eq. 31 formed per call)
+  YawConstants yaw_k_;           // the model products of eq. 42
 };
 
 }  // namespace usv

@@ -77,11 +77,23 @@ inline VirtualLaw virtual_law(const VirtualLawGains& p, const VesselState& x, co
   w.ye_dot = u * w.s + v * w.c - ref.yd1;
   const double L2 = w.xe * w.xe + w.ye * w.ye + p.D;
   w.L = std::sqrt(L2);  // one sqrt for Lambda and eq. 38 (the same value eq38_brackets would compute)
-  w.ax = ref.xd1 - p.k1 * w.xe / w.L;
-  w.ay = ref.yd1 - p.k2 * w.ye / w.L;
+  // k1/Lambda, k2/Lambda shared by ax, ay and the corrected eq. 38, which
+  // factors as ax' = xd'' - (k1/L)(xe' - xe P), ay' = yd'' - (k2/L)(ye' - ye P),
+  // P = (xe xe' + ye ye')/L^2: the same function as eq38_brackets in 19
+  // operations instead of 26, equal up to rounding (third hot-path round: a few
+  // ulp, not bit for bit; tests/hot_path_test.cpp bounds it).
+  const double kx = p.k1 / w.L, ky = p.k2 / w.L;
+  w.ax = ref.xd1 - kx * w.xe;
+  w.ay = ref.yd1 - ky * w.ye;
   w.alpha_u = w.c * w.ax + w.s * w.ay;
   w.alpha_v = -w.s * w.ax + w.c * w.ay;
-  eq38_brackets(w.xe, w.ye, w.xe_dot, w.ye_dot, ref.xd2, ref.yd2, p, L2, w.L, w.ax_dot, w.ay_dot);
+  if (p.cross == CrossGains::corrected) {
+    const double P = (w.xe * w.xe_dot + w.ye * w.ye_dot) / L2;
+    w.ax_dot = ref.xd2 - kx * (w.xe_dot - w.xe * P);
+    w.ay_dot = ref.yd2 - ky * (w.ye_dot - w.ye * P);
+  } else {
+    eq38_brackets(w.xe, w.ye, w.xe_dot, w.ye_dot, ref.xd2, ref.yd2, p, L2, w.L, w.ax_dot, w.ay_dot);
+  }
   w.omega = w.c * w.ay_dot - w.s * w.ax_dot;
   w.alpha_u_dot = r * w.alpha_v + w.c * w.ax_dot + w.s * w.ay_dot;
   w.alpha_v_dot = -r * w.alpha_u + w.omega;

@@ -42,13 +42,19 @@ inline double guard_b(double b, double b_min, bool& guarded) {
 // stage, and inlined into compute() their inputs stay in registers instead of
 // passing through a YawChannel in memory. The same expressions in the same
 // operation order as the former out-of-line definitions: bit-identical.
+// The model v' (eq. 3) of yaw_channel: it does not depend on tau_u, so a
+// controller may form it (and ve') before its surge law.
+inline double yaw_v_dot(const VesselParams& model, const VesselState& x, const DisturbanceEstimate& dh) {
+  return (-model.m11 * x.nu[0] * x.nu[2] - model.d22 * x.nu[1] + dh.tau_d_hat[1]) / model.m22;
+}
+
 inline YawChannel yaw_channel(const VesselParams& model, const VesselState& x, const VirtualLaw& w,
                               const DisturbanceEstimate& dh, double tau_u, double b_min) {
   const double m11 = model.m11, m22 = model.m22;
-  const double d11 = model.d11, d22 = model.d22;
+  const double d11 = model.d11;
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
   YawChannel y;
-  y.v_dot = (-m11 * u * r - d22 * v + dh.tau_d_hat[1]) / m22;             // eq. 3
+  y.v_dot = yaw_v_dot(model, x, dh);                                      // eq. 3
   y.u_dot = (m22 * v * r - d11 * u + tau_u + dh.tau_d_hat[0]) / m11;      // eq. 3
   y.ve_dot = y.v_dot - w.alpha_v_dot;
   y.b_raw = m22 * w.alpha_u - m11 * u;
@@ -56,19 +62,34 @@ inline YawChannel yaw_channel(const VesselParams& model, const VesselState& x, c
   return y;
 }
 
+// The model products of eq. 42, formed once at construction (the same
+// products yaw_h formed per call: its results are bit for bit unchanged).
+struct YawConstants {
+  double m11_minus_m22 = 0, m22_m33 = 0, d22_m33 = 0, m11_m33 = 0, m11_d33 = 0, m11_m22_minus_m11 = 0;
+  YawConstants() = default;
+  explicit YawConstants(const VesselParams& m)
+      : m11_minus_m22(m.m11 - m.m22), m22_m33(m.m22 * m.m33), d22_m33(m.d22 * m.m33), m11_m33(m.m11 * m.m33),
+        m11_d33(m.m11 * m.d33), m11_m22_minus_m11(m.m11 * (m.m22 - m.m11)) {}
+};
+
 // h of eq. 42 with the controller's alpha_u' and omega'. `bracket` is added
 // inside m22 m33 (r alpha_u' - omega' + bracket): binn_ntsm's reaching term
 // c2 sig^(2 - p2/q2)(ve'), where eq. 42 places it; smc and nftsm pass 0 and add
 // their own terms to h.
-inline double yaw_h(const YawChannel& y, const VesselParams& model, const VesselState& x, const VirtualLaw& w,
-                    const DisturbanceEstimate& dh, double alpha_u_dot, double omega_dot, double bracket = 0.0) {
-  const double m11 = model.m11, m22 = model.m22, m33 = model.m33;
-  const double d22 = model.d22, d33 = model.d33;
+inline double yaw_h(const YawChannel& y, const VesselParams& model, const YawConstants& k, const VesselState& x,
+                    const VirtualLaw& w, const DisturbanceEstimate& dh, double alpha_u_dot, double omega_dot,
+                    double bracket = 0.0) {
+  const double m22 = model.m22, m33 = model.m33;
+  const double d33 = model.d33;
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
   // One expression, in the operation order of eq. 42 (results stay bit-identical).
-  return m22 * w.alpha_u * ((m11 - m22) * u * v - d33 * r) +
-         m22 * m33 * (r * alpha_u_dot - omega_dot + bracket) - d22 * m33 * y.v_dot - m11 * m33 * y.u_dot * r +
-         m11 * d33 * u * r + m11 * (m22 - m11) * u * u * v + m33 * dh.tau_d_hat_dot[1];
+  return m22 * w.alpha_u * (k.m11_minus_m22 * u * v - d33 * r) + k.m22_m33 * (r * alpha_u_dot - omega_dot + bracket) -
+         k.d22_m33 * y.v_dot - k.m11_m33 * y.u_dot * r + k.m11_d33 * u * r + k.m11_m22_minus_m11 * u * u * v +
+         m33 * dh.tau_d_hat_dot[1];
+}
+inline double yaw_h(const YawChannel& y, const VesselParams& model, const VesselState& x, const VirtualLaw& w,
+                    const DisturbanceEstimate& dh, double alpha_u_dot, double omega_dot, double bracket = 0.0) {
+  return yaw_h(y, model, YawConstants(model), x, w, dh, alpha_u_dot, omega_dot, bracket);
 }
 
 }  // namespace usv

@@ -13,6 +13,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace usv {
 
 // cbrt(x) for finite x > 0 of normal magnitude, std::cbrt otherwise (0,
@@ -45,6 +49,52 @@ inline double cbrt_positive(double x) {
   const double w = t + t;
   r = (r - t) / (w + r);
   return t + t * r;
+}
+
+// cbrt_positive of two numbers at once: the same operations as cbrt_positive,
+// lane by lane in SSE2 registers (the guess from the exponent bits in scalar
+// integer arithmetic, then the polynomial, the rounding to 23 bits and the
+// Newton step packed), so bit for bit cbrt_positive(a), cbrt_positive(b)
+// (tests/hot_path_test.cpp) for about the instructions of one. Either input
+// outside cbrt_positive's fast range: both through cbrt_positive.
+inline void cbrt_positive_pair(double a, double b, double& ra, double& rb) {
+#if defined(__SSE2__)
+  std::uint64_t ba, bb;
+  std::memcpy(&ba, &a, sizeof ba);
+  std::memcpy(&bb, &b, sizeof bb);
+  const std::uint32_t ha = static_cast<std::uint32_t>(ba >> 32), hb = static_cast<std::uint32_t>(bb >> 32);
+  if (ha - 0x00100000u >= 0x7ff00000u - 0x00100000u || hb - 0x00100000u >= 0x7ff00000u - 0x00100000u) {
+    ra = cbrt_positive(a);
+    rb = cbrt_positive(b);
+    return;
+  }
+  constexpr std::uint32_t B1 = 715094163;
+  const __m128i tbi = _mm_set_epi64x(static_cast<long long>(static_cast<std::uint64_t>(hb / 3 + B1) << 32),
+                                     static_cast<long long>(static_cast<std::uint64_t>(ha / 3 + B1) << 32));
+  __m128d t = _mm_castsi128_pd(tbi);
+  const __m128d x = _mm_set_pd(b, a);
+  const __m128d P0 = _mm_set1_pd(1.87595182427177009643), P1 = _mm_set1_pd(-1.88497979543377169875),
+                P2 = _mm_set1_pd(1.621429720105354466140), P3 = _mm_set1_pd(-0.758397934778766047437),
+                P4 = _mm_set1_pd(0.145996192886612446982);
+  __m128d r = _mm_mul_pd(_mm_mul_pd(t, t), _mm_div_pd(t, x));
+  const __m128d lo = _mm_add_pd(P0, _mm_mul_pd(r, _mm_add_pd(P1, _mm_mul_pd(r, P2))));
+  const __m128d hi = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(r, r), r), _mm_add_pd(P3, _mm_mul_pd(r, P4)));
+  t = _mm_mul_pd(t, _mm_add_pd(lo, hi));
+  __m128i tb = _mm_castpd_si128(t);
+  tb = _mm_and_si128(_mm_add_epi64(tb, _mm_set1_epi64x(0x80000000ll)),
+                     _mm_set1_epi64x(static_cast<long long>(0xffffffffc0000000ull)));
+  t = _mm_castsi128_pd(tb);
+  const __m128d s = _mm_mul_pd(t, t);
+  r = _mm_div_pd(x, s);
+  const __m128d w = _mm_add_pd(t, t);
+  r = _mm_div_pd(_mm_sub_pd(r, t), _mm_add_pd(w, r));
+  const __m128d out = _mm_add_pd(t, _mm_mul_pd(t, r));
+  ra = _mm_cvtsd_f64(out);
+  rb = _mm_cvtsd_f64(_mm_unpackhi_pd(out, out));
+#else
+  ra = cbrt_positive(a);
+  rb = cbrt_positive(b);
+#endif
 }
 
 class Power {
@@ -157,6 +207,17 @@ inline SigPair sig_pair_5_3(double x) {
   const double r = cbrt_positive(ax);
   const double ya = ax * (r * r), yb = r;
   return x > 0 ? SigPair{ya, yb} : SigPair{-ya, -yb};
+}
+
+// sig_pair_5_3 of two numbers with one cbrt_positive_pair: bit for bit
+// sig_pair_5_3(x), sig_pair_5_3(y).
+inline void sig_pair_5_3_two(double x, double y, SigPair& px, SigPair& py) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  double rx, ry;
+  cbrt_positive_pair(ax, ay, rx, ry);  // 0 (out of the fast range): cbrt_positive's std::cbrt, unused below
+  const double xa = ax * (rx * rx), ya = ay * (ry * ry);
+  px = x == 0.0 ? SigPair{} : x > 0 ? SigPair{xa, rx} : SigPair{-xa, -rx};
+  py = y == 0.0 ? SigPair{} : y > 0 ? SigPair{ya, ry} : SigPair{-ya, -ry};
 }
 
 }  // namespace usv

@@ -27,6 +27,8 @@ Neso::Neso(const NesoParams& p, const VesselParams& nominal)
   for (int i = 0; i < 3; ++i) {
     lin2_[i] = std::pow(p_.fal_delta, 1.0 - p_.alpha2[i]);
     lin3_[i] = std::pow(p_.fal_delta, 1.0 - p_.alpha3[i]);
+    g2_lin2_[i] = p_.gamma2[i] / lin2_[i];
+    g3_lin3_[i] = p_.gamma3[i] / lin3_[i];
     pow2_[i] = Power(p_.alpha2[i]);
     pow3_[i] = Power(p_.alpha3[i]);
   }
@@ -48,23 +50,25 @@ void Neso::evaluate(double, const VesselState& x, const double* xo, DisturbanceE
   double z[eso::kStateSize];
   for (int i = 0; i < eso::kStateSize; ++i) z[i] = xo[i];
 
-  // fal (eq. 18) with its linear-branch divisor precomputed.
+  // gamma fal (eq. 17-18); on fal's linear branch gamma e / delta^(1-a) with the
+  // quotient gamma / delta^(1-a) formed at construction (third hot-path round:
+  // one multiplication instead of a division and a multiplication, equal up
+  // to rounding).
   const double delta = p_.fal_delta;
-  double e1[3], chi2[3], z3_dot[3];
-#pragma GCC unroll 3  // three channels: e1, chi2, z3_dot stay in registers
+  double e1[3], g2chi2[3], z3_dot[3];
+#pragma GCC unroll 3  // three channels: e1, g2chi2, z3_dot stay in registers
   for (int i = 0; i < 3; ++i) {
     e1[i] = x.eta[i] - z[i];
     const bool linear = std::fabs(e1[i]) <= delta;
-    chi2[i] = linear ? e1[i] / lin2_[i] : sig(e1[i], pow2_[i]);
-    const double chi3 = linear ? e1[i] / lin3_[i] : sig(e1[i], pow3_[i]);
-    z3_dot[i] = p_.gamma3[i] * chi3;  // eq. 17
+    g2chi2[i] = linear ? g2_lin2_[i] * e1[i] : p_.gamma2[i] * sig(e1[i], pow2_[i]);
+    z3_dot[i] = linear ? g3_lin3_[i] * e1[i] : p_.gamma3[i] * sig(e1[i], pow3_[i]);  // eq. 17
   }
   double F1[3];
   eso::f1_hat(m_, x, c, s, z, F1);  // eq. 16-17
   double out[eso::kStateSize];
   for (int i = 0; i < 3; ++i) {
     out[i] = z[3 + i] + p_.gamma1[i] * e1[i];
-    out[3 + i] = z[6 + i] + F1[i] + p_.gamma2[i] * chi2[i];
+    out[3 + i] = z[6 + i] + F1[i] + g2chi2[i];
     out[6 + i] = z3_dot[i];
   }
   DisturbanceEstimate e;

@@ -4,15 +4,19 @@
 //  - core/power.hpp: Power's sqrt/cbrt forms of |x|^a within a few ulp of the
 //    exact power (powl), std::pow bit for bit where it falls back to it;
 //    cbrt_positive within 1 ulp of cbrtl; sig(x, Power) and sig_pair;
-//    sig_pair_5_3 equals sig_pair with Power(5, 3), Power(1, 3) bit for bit.
-//  - core/math.hpp: heading_cos_sin is std::cos/std::sin bit for bit whatever
-//    the memo held before.
+//    sig_pair_5_3 equals sig_pair with Power(5, 3), Power(1, 3) bit for bit;
+//    cbrt_positive_pair and sig_pair_5_3_two equal the single ones bit for bit.
+//  - core/math.hpp: heading_cos_sin is fast_sincos bit for bit whatever the
+//    memo held before; core/fast_sincos.hpp (third round, not bit-exact with
+//    glibc) within 2 ulp of sinl/cosl.
 //  - SinusoidsDisturbance::eval (one sincos per distinct angle) equals the
 //    term-by-term channel sums bit for bit.
+//  - virtual_law's factored corrected eq. 38 (third round, not bit-exact)
+//    within a stated rounding bound of eq38_brackets in long double.
 //  - SinusoidsGridEvaluator (the angle-addition recurrence on RK4's stage
 //    times, third round: not bit-exact) stays within a derived bound of eval(t)
-//    and of long double sinl/cosl over full 200 s runs, and is eval(t) bit for
-//    bit at its anchors and at off-grid times.
+//    and of long double sinl/cosl over full 200 s runs, and within a few ulp of
+//    it at its anchors and at off-grid times.
 //  - The closed-loop derivative through TimeInputCache and the heading memo
 //    equals the plain ClosedLoop::derivative(t, ...) bit for bit at recorded
 //    states, whatever was evaluated before.
@@ -34,6 +38,7 @@
 #include <random>
 #include <vector>
 
+#include "controllers/virtual_control.hpp"
 #include "core/math.hpp"
 #include "core/power.hpp"
 #include "disturbances/sinusoids.hpp"
@@ -164,7 +169,7 @@ TEST(HotPathPower, SigPairEqualsTheTwoSigsBitForBitSharingTheRootOrNot) {
   }
 }
 
-TEST(HotPathHeading, MemoisedCosSinIsStdCosSinBitForBitWhateverTheMemoHeld) {
+TEST(HotPathHeading, MemoisedCosSinIsFastSinCosBitForBitWhateverTheMemoHeld) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Repeats (memo hits), changes (misses), the signed zeros and NaN.
   for (double psi : {0.0, 0.3, 0.3, -0.0, 0.0, -2.5, 1e6, 1e6, 3.141592653589793, nan, 0.3, -0.0, -0.0}) {
@@ -173,8 +178,96 @@ TEST(HotPathHeading, MemoisedCosSinIsStdCosSinBitForBitWhateverTheMemoHeld) {
       EXPECT_TRUE(std::isnan(cs.c) && std::isnan(cs.s));
       continue;
     }
-    EXPECT_TRUE(same_bits(cs.c, std::cos(psi))) << psi;
-    EXPECT_TRUE(same_bits(cs.s, std::sin(psi))) << psi;
+    const SinCos f = fast_sincos(psi);
+    EXPECT_TRUE(same_bits(cs.c, f.c)) << psi;
+    EXPECT_TRUE(same_bits(cs.s, f.s)) << psi;
+  }
+  EXPECT_TRUE(same_bits(heading_cos_sin(0.0).c, 1.0) && same_bits(heading_cos_sin(0.0).s, 0.0));
+}
+
+// fast_sincos (third round, not bit-exact with glibc) against long double
+// sinl/cosl, the independent ground. Bound: the fdlibm kernels are below 1 ulp
+// on [-pi/4, pi/4], the Cody-Waite reduction adds < 2^-80 |n| absolute and
+// the quadrant swap is exact, so within 2 ulp of the correctly rounded value
+// except near the zeros (x near n pi/2), where the absolute error
+// 2^-80 |n| <= 1e-19 for |x| <= 1e5 dominates the tiny result; beyond 1e5, NaN,
+// inf: std::sin/std::cos bit for bit.
+TEST(HotPathHeading, FastSinCosIsWithin2UlpOfSinlCosl) {
+  auto check = [](double x) {
+    const SinCos f = fast_sincos(x);
+    const double se = static_cast<double>(sinl(static_cast<long double>(x)));
+    const double ce = static_cast<double>(cosl(static_cast<long double>(x)));
+    const bool s_ok = ulp_distance(f.s, se) <= 2 || std::fabs(f.s - se) <= 1e-19;
+    const bool c_ok = ulp_distance(f.c, ce) <= 2 || std::fabs(f.c - ce) <= 1e-19;
+    EXPECT_TRUE(s_ok && c_ok) << "x=" << x << " sin " << f.s << " vs " << se << ", cos " << f.c << " vs " << ce;
+    return s_ok && c_ok;
+  };
+  std::mt19937_64 rng(11);
+  for (const double range : {1e-8, 0.7, 1.0, 4.0, 100.0, 1e4, 1e5}) {
+    std::uniform_real_distribution<double> U(-range, range);
+    for (int i = 0; i < 200000; ++i)
+      if (!check(U(rng))) return;
+  }
+  for (int k = -63000; k <= 63000; k += 7) {  // around the multiples of pi/2 and pi/4
+    for (const double base : {k * 1.5707963267948966, k * 1.5707963267948966 + 0.7853981633974483}) {
+      double x = base;
+      for (int d = 0; d < 3; ++d, x = std::nextafter(x, 1e9))
+        if (!check(x) || !check(-x)) return;
+    }
+  }
+  for (const double x : {0.0, -0.0, 1e-300, 5e-324, 1e5, 1.0000001e5, 1e300}) check(x);
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double x : {1.0000001e5, 1e300, inf, -inf, nan}) {
+    const SinCos f = fast_sincos(x);
+    EXPECT_TRUE(same_bits(f.s, std::sin(x)) || (std::isnan(f.s) && std::isnan(std::sin(x))));
+    EXPECT_TRUE(same_bits(f.c, std::cos(x)) || (std::isnan(f.c) && std::isnan(std::cos(x))));
+  }
+  EXPECT_TRUE(same_bits(fast_sincos(-0.0).s, -0.0));
+}
+
+// virtual_law factors the corrected eq. 38 as ax' = xd'' - (k1/L)(xe' - xe P),
+// P = (xe xe' + ye ye')/L^2 (likewise ay'). Ground: the unfactored
+// eq38_brackets in long double on virtual_law's own xe, ye, xe', ye'. Bound:
+// each of the ~8 roundings on the path of a term is relative (u = 2^-53) to
+// that term, so |error| <= 16 u S with S the sum of the magnitudes of the
+// terms, S = |xd''| + (k1/L)(|xe'| + |xe| (|xe xe'| + |ye ye'|)/L^2) (y likewise);
+// ax, ay = xd' - (k/L) xe within 4 u (|xd'| + |k xe / L|).
+TEST(HotPathVirtualLaw, FactoredEq38IsTheBracketsWithinRounding) {
+  constexpr double u = 0x1p-53;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> pos(-300.0, 300.0), vel(-15.0, 15.0), acc(-2.0, 2.0), ang(-7.0, 7.0);
+  for (const double k2 : {1.3, 0.4}) {
+    VirtualLawGains g;
+    g.k1 = 1.3;
+    g.k2 = k2;
+    g.D = 5.0;
+    for (int i = 0; i < 100000; ++i) {
+      VesselState x;
+      x.eta = Vec3(pos(rng), pos(rng), ang(rng));
+      x.nu = Vec3(vel(rng), vel(rng), acc(rng));
+      if (i % 10 == 0) x.eta[0] = x.eta[1] = 0.0;  // at the reference: L^2 = D
+      RefPoint ref;
+      ref.xd = pos(rng) * 0.01;
+      ref.yd = pos(rng) * 0.01;
+      ref.xd1 = vel(rng);
+      ref.yd1 = vel(rng);
+      ref.xd2 = acc(rng);
+      ref.yd2 = acc(rng);
+      const VirtualLaw w = virtual_law(g, x, ref);
+      using LD = long double;
+      LD ax_dot, ay_dot;
+      eq38_brackets<LD>(w.xe, w.ye, w.xe_dot, w.ye_dot, ref.xd2, ref.yd2, g, ax_dot, ay_dot);
+      const LD L = std::sqrt(static_cast<LD>(w.xe) * w.xe + static_cast<LD>(w.ye) * w.ye + g.D);
+      const double q = (std::fabs(w.xe * w.xe_dot) + std::fabs(w.ye * w.ye_dot)) / (w.L * w.L);
+      const double Sx = std::fabs(ref.xd2) + g.k1 / w.L * (std::fabs(w.xe_dot) + std::fabs(w.xe) * q);
+      const double Sy = std::fabs(ref.yd2) + g.k2 / w.L * (std::fabs(w.ye_dot) + std::fabs(w.ye) * q);
+      ASSERT_LE(std::fabs(w.ax_dot - static_cast<double>(ax_dot)), 16 * u * Sx) << i;
+      ASSERT_LE(std::fabs(w.ay_dot - static_cast<double>(ay_dot)), 16 * u * Sy) << i;
+      const double ax = static_cast<double>(ref.xd1 - g.k1 * w.xe / L);
+      const double ay = static_cast<double>(ref.yd1 - g.k2 * w.ye / L);
+      ASSERT_LE(std::fabs(w.ax - ax), 4 * u * (std::fabs(ref.xd1) + std::fabs(g.k1 * w.xe / w.L))) << i;
+      ASSERT_LE(std::fabs(w.ay - ay), 4 * u * (std::fabs(ref.yd1) + std::fabs(g.k2 * w.ye / w.L))) << i;
+    }
   }
 }
 
@@ -211,7 +304,7 @@ TEST(HotPathDisturbance, SharedAngleSinusoidsEqualTheTermByTermChannelSumsBitFor
 //    for omega <= 0.5, t <= 200;
 //  - eval's own angle omega t + phase rounds by <= u |omega t| <= 100 u.
 // Sum ~ 8e3 u = 9e-13 < 1e-12: |tau_c - eval_c| <= 1e-12 scale_c sum_k |a_k| (+ the
-// few-ulp rounding of the sums, covered by the same margin), and the same
+// few-ulp rounding of the sums with scale amplitude folded, covered by the same margin), and the same
 // bound plus eval's 1-ulp terms against long double sinl/cosl.
 TEST(HotPathDisturbance, GridRecurrenceStaysWithinItsBoundOfDirectEvaluationOverFullRuns) {
   std::array<SinusoidChannel, 3> ch;  // eq. 49 (paper_straight) and eq. 50's 0.4 t + 0.7 with a bias
@@ -266,15 +359,20 @@ TEST(HotPathDisturbance, GridRecurrenceStaysWithinItsBoundOfDirectEvaluationOver
     EXPECT_EQ(g->anchors() + g->advances(), calls);
     EXPECT_LE(g->anchors(), calls / SinusoidsGridEvaluator::kReanchor + 1);
   }
-  // Off the grid (other steps, backwards, repeats): an anchor each time, eval(t) bit for bit.
+  // Off the grid (other steps, backwards, repeats): an anchor each time, glibc's
+  // sin and cos as in eval(t); only the sums differ (scale amplitude_k folded,
+  // another order): a few u of scale sum |amplitude| (+ u |bias|).
   auto ev = d.grid_evaluator(5e-4);
+  auto* g = dynamic_cast<SinusoidsGridEvaluator*>(ev.get());
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> U(0.0, 200.0);
   for (int i = 0; i < 2000; ++i) {
     const double t = U(rng);
     const Vec3 a = ev->eval(t), b = d.eval(t);
-    for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(a[c], b[c])) << "t=" << t << " channel " << c;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_LE(std::fabs(a[c] - b[c]), 1e-15 * weight[c] + 4e-16 * std::fabs(ch[c].bias)) << "t=" << t << " channel " << c;
   }
+  EXPECT_EQ(g->anchors(), 2000);
 }
 
 TEST(HotPathClosedLoop, CachedInputsAndMemoisedHeadingGiveThePlainDerivativeBitForBitAtRecordedStates) {
@@ -408,6 +506,33 @@ TEST(HotPathPower, SigPairFiveThirdsEqualsTheDispatchedSigPairBitForBit) {
     const SigPair fast = sig_pair_5_3(x), plain = sig_pair(x, a, b);
     EXPECT_TRUE(same_bits(fast.first, plain.first)) << x;
     EXPECT_TRUE(same_bits(fast.second, plain.second)) << x;
+  }
+}
+
+// The paired cube root (third round, binn_ntsm's two surfaces in one SSE2
+// pass) is the same operations lane by lane: bit for bit cbrt_positive of each,
+// for every pairing of fast-range and fallback inputs (0, subnormal, inf, NaN, negative).
+TEST(HotPathPower, PairedCbrtAndSigPairsEqualTheSingleOnesBitForBit) {
+  std::vector<double> xs = sweep_inputs();
+  const std::size_t n = xs.size();
+  for (std::size_t i = 0; i < n; ++i) xs.push_back(-xs[i]);
+  xs.push_back(-0.0);
+  xs.push_back(std::numeric_limits<double>::infinity());
+  xs.push_back(std::numeric_limits<double>::quiet_NaN());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> e(-300.0, 300.0);
+  for (int i = 0; i < 20000; ++i) xs.push_back((i % 2 ? -1.0 : 1.0) * std::pow(10.0, e(rng)));
+  auto same = [](double p, double q) { return same_bits(p, q) || (std::isnan(p) && std::isnan(q)); };
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const double x = xs[i], y = xs[(i * 7 + 3) % xs.size()];
+    double rx, ry;
+    cbrt_positive_pair(std::fabs(x), std::fabs(y), rx, ry);
+    ASSERT_TRUE(same(rx, cbrt_positive(std::fabs(x))) && same(ry, cbrt_positive(std::fabs(y)))) << x << " " << y;
+    SigPair px, py;
+    sig_pair_5_3_two(x, y, px, py);
+    const SigPair qx = sig_pair_5_3(x), qy = sig_pair_5_3(y);
+    ASSERT_TRUE(same(px.first, qx.first) && same(px.second, qx.second)) << x;
+    ASSERT_TRUE(same(py.first, qy.first) && same(py.second, qy.second)) << y;
   }
 }
 
