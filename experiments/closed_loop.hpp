@@ -65,14 +65,17 @@ class ClosedLoop {
 // Keyed on the bits of t: a hit returns exactly what the miss at t returned.
 // Without `grid_step` a miss is time_inputs(t), bit for bit. With grid_step > 0
 // (RK4: dt/2, the spacing of its distinct stage times) the disturbance comes
-// from its grid evaluator when the family has one (Disturbance::grid_evaluator:
+// from its grid evaluator when the family has one and the observer does not
+// hand over the true disturbance itself (Observer::reads_true_disturbance) (Disturbance::grid_evaluator:
 // sinusoids advance by the angle-addition recurrence, within the bound stated
 // there of eval(t)); the reference is always evaluated directly.
 class TimeInputCache {
  public:
   explicit TimeInputCache(const ClosedLoop& loop, double grid_step = 0.0)
       : loop_(loop),
-        dist_(grid_step > 0 ? loop.scenario().disturbance->grid_evaluator(grid_step) : nullptr) {}
+        dist_(grid_step > 0 && !loop.scenario().observer->reads_true_disturbance()
+                  ? loop.scenario().disturbance->grid_evaluator(grid_step)
+                  : nullptr) {}
   const TimeInputs& at(double t) {
     std::uint64_t bits;
     std::memcpy(&bits, &t, sizeof bits);

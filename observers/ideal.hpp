@@ -19,6 +19,7 @@ class IdealObserver final : public Observer {
     est.tau_d_hat_dot = truth_->rate(t);
   }
   void add_input(const VesselState&, const Vec3&, const double*, double*) const override {}
+  bool reads_true_disturbance() const override { return true; }
   json to_json() const override { return json{{"type", "ideal"}}; }
 
  private:

@@ -29,6 +29,10 @@ class Observer {
                         double* xo_dot) const = 0;
   // Adds the input-dependent part of the state derivative for the applied tau.
   virtual void add_input(const VesselState& x, const Vec3& tau, const double* xo, double* xo_dot) const = 0;
+  // True when the estimate is the true disturbance itself ("ideal"): the loop
+  // then gives the plant the disturbance's own eval(t) too (no grid evaluator,
+  // TimeInputCache), so that estimate and truth agree bit for bit.
+  virtual bool reads_true_disturbance() const { return false; }
   // Estimated eta and nu where the observer has them (NESO: z1^, J^T z2^).
   virtual bool state_estimate(const VesselState&, const double*, Vec3&, Vec3&) const { return false; }
   virtual json to_json() const = 0;
