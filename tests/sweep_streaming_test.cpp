@@ -237,6 +237,9 @@ long finalise_rss_kib(const std::string& dir, long runs, const std::string& tag)
 }
 
 TEST(SweepStreaming, FinalisingPeakMemoryGrowsByASmallConstantPerRow) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "under AddressSanitizer the RSS is its shadow memory and quarantine, not the program's";
+#endif
   const std::string dir = fresh_dir("rss");
   const long small_runs = 500, large_runs = 50000;  // x 4 configurations: 2000 and 200000 rows
   const long small = finalise_rss_kib(dir, small_runs, "small");
