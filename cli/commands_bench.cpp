@@ -5,7 +5,6 @@
 
 #include "cli/commands.hpp"
 #include "experiments/output_lock.hpp"
-#include "experiments/result_kind.hpp"
 #ifdef USVBENCH_HAVE_BENCHMARKS
 #include "benchmarks/bench_runner.hpp"
 #endif
@@ -27,8 +26,7 @@ class BenchCommand : public Command {
     bo.repetitions = reps;
     bo.benchmark_args = sub->remaining();
     bo.figures = !no_figures;
-    const usv::OutputLock lock(out);
-    usv::refuse_other_results(out, usv::ResultKind::bench);
+    const usv::OutputLock lock(out, usv::ResultKind::bench);
     usv::bench::run_bench(bo);
     return kExitOk;
 #else

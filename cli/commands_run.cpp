@@ -11,7 +11,6 @@
 #include "core/params.hpp"
 #include "disturbances/disturbance.hpp"
 #include "experiments/output_lock.hpp"
-#include "experiments/result_kind.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
@@ -47,8 +46,7 @@ class SimulateCommand : public Command {
   bool force = false;
 
   int run() override {
-    const usv::OutputLock lock(out);
-    usv::refuse_other_results(out, usv::ResultKind::simulate);
+    const usv::OutputLock lock(out, usv::ResultKind::simulate);
     const int rc = simulate();
     usv::throw_if_interrupted();
     return rc;
@@ -106,8 +104,7 @@ class ReproduceCommand : public Command {
     opt.figures = !no_figures;
     opt.robustness = !no_robustness;
     opt.progress = usv::progress_wanted();
-    const usv::OutputLock lock(opt.out);
-    usv::refuse_other_results(opt.out, usv::ResultKind::reproduction);
+    const usv::OutputLock lock(opt.out, usv::ResultKind::reproduction);
     const int diverged = usv::reproduce(opt);
     usv::throw_if_interrupted();
     std::printf("reproduce: report in %s/report.md (%d run(s) diverged; see the report)\n", opt.out.c_str(),

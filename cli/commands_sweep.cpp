@@ -12,7 +12,6 @@
 #include "core/params.hpp"
 #include "experiments/montecarlo.hpp"
 #include "experiments/output_lock.hpp"
-#include "experiments/result_kind.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/task_distributor.hpp"
 
@@ -42,10 +41,7 @@ class MonteCarloCommand : public Command {
     opt.progress = usv::progress_wanted();
     // Under usvbench-mpi only the writer rank holds the folder.
     std::optional<usv::OutputLock> lock;
-    if (usv::task_distributor(opt.threads).is_writer()) {
-      lock.emplace(opt.out);
-      usv::refuse_other_results(opt.out, usv::ResultKind::montecarlo);
-    }
+    if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out, usv::ResultKind::montecarlo);
     const auto r = usv::montecarlo(opt);
     usv::throw_if_interrupted();
     const double rate = r.wall_seconds > 0 ? r.tasks_run / r.wall_seconds : 0.0;
@@ -96,8 +92,7 @@ class MergeCommand : public Command {
   bool no_figures = false;
 
   int run() override {
-    const usv::OutputLock lock(out);
-    usv::refuse_other_results(out, usv::ResultKind::montecarlo);
+    const usv::OutputLock lock(out, usv::ResultKind::montecarlo);
     const auto r = usv::merge_shards(dirs, out, !no_figures);
     usv::throw_if_interrupted();
     std::printf("merge: %ld rows into %s (%ld diverged, %ld invalid draws)\n", r.tasks_done, out.c_str(), r.diverged,

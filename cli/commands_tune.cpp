@@ -13,7 +13,6 @@
 #include "experiments/compare.hpp"
 #include "experiments/output_lock.hpp"
 #include "experiments/progress.hpp"
-#include "experiments/result_kind.hpp"
 #include "experiments/task_distributor.hpp"
 #include "experiments/tune.hpp"
 
@@ -36,10 +35,7 @@ class TuneCommand : public Command {
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();
     std::optional<usv::OutputLock> lock;
-    if (usv::task_distributor(opt.threads).is_writer()) {
-      lock.emplace(opt.out);
-      usv::refuse_other_results(opt.out, usv::ResultKind::tune);
-    }
+    if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out, usv::ResultKind::tune);
     const auto r = usv::tune(spec, opt);
     std::string gains;
     const auto keys = usv::tuned_keys(spec);
@@ -74,10 +70,7 @@ class CompareCommand : public Command {
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();
     std::optional<usv::OutputLock> lock;  // under usvbench-mpi only the writer rank holds the folder
-    if (usv::task_distributor(opt.threads).is_writer()) {
-      lock.emplace(opt.out);
-      usv::refuse_other_results(opt.out, usv::ResultKind::compare);
-    }
+    if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out, usv::ResultKind::compare);
     const auto r = usv::compare(std::move(spec), opt);
     for (const auto& c : r.controllers) {
       std::printf("compare: %-10s %ld evaluations; objective on train %.6g -> %.6g", c.name.c_str(),

@@ -36,6 +36,12 @@ OutputFolderBusy::OutputFolderBusy(const std::string& dir, long pid)
                          "; wait for it to finish or choose another --out"),
       pid_(pid) {}
 
+// The delegated constructor has finished when refuse_other_results throws, so
+// the destructor releases the lock.
+OutputLock::OutputLock(const std::string& dir, ResultKind writes) : OutputLock(dir) {
+  refuse_other_results(dir, writes);
+}
+
 OutputLock::OutputLock(const std::string& dir) : dir_(dir), path_((fs::path(dir) / kLockFileName).string()) {
   if (dir_.empty()) throw InputError("--out: the output folder must not be empty");
   std::error_code ec;

@@ -1,6 +1,8 @@
 // One writer per output folder: an advisory lock, flock(2) on DIR/.usvbench.lock,
-// held for the whole command (simulate, reproduce, montecarlo, merge; the tune
-// and compare commands can take the same lock). The lock file holds the
+// held for the whole command (simulate, reproduce, montecarlo, merge, tune,
+// compare, bench, figures). A command that writes results names their kind, and
+// the lock then also refuses a folder holding another command's results
+// (refuse_other_results, experiments/result_kind.hpp). The lock file holds the
 // holder's PID; a second writer gets OutputFolderBusy naming the folder and that
 // PID (the CLI exits 5). Taking the lock also removes temporaries left in the
 // folder by processes that are no longer alive. The lock file is removed on
@@ -10,6 +12,8 @@
 
 #include <stdexcept>
 #include <string>
+
+#include "experiments/result_kind.hpp"
 
 namespace usv {
 
@@ -27,6 +31,7 @@ class OutputFolderBusy : public std::runtime_error {
 class OutputLock {
  public:
   explicit OutputLock(const std::string& dir);  // throws OutputFolderBusy, IoError
+  OutputLock(const std::string& dir, ResultKind writes);  // ... and InputError (refuse_other_results)
   ~OutputLock();
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
