@@ -51,34 +51,34 @@ inline double cbrt_positive(double x) {
   return t + t * r;
 }
 
-// cbrt_positive of two numbers at once: the same operations as cbrt_positive,
-// lane by lane in SSE2 registers (the guess from the exponent bits in scalar
-// integer arithmetic, then the polynomial, the rounding to 23 bits and the
-// Newton step packed), so bit for bit cbrt_positive(a), cbrt_positive(b)
-// (tests/hot_path_test.cpp) for about the instructions of one. Either input
-// outside cbrt_positive's fast range: both through cbrt_positive.
-inline void cbrt_positive_pair(double a, double b, double& ra, double& rb) {
 #if defined(__SSE2__)
-  std::uint64_t ba, bb;
-  std::memcpy(&ba, &a, sizeof ba);
-  std::memcpy(&bb, &b, sizeof bb);
-  const std::uint32_t ha = static_cast<std::uint32_t>(ba >> 32), hb = static_cast<std::uint32_t>(bb >> 32);
-  if (ha - 0x00100000u >= 0x7ff00000u - 0x00100000u || hb - 0x00100000u >= 0x7ff00000u - 0x00100000u) {
-    ra = cbrt_positive(a);
-    rb = cbrt_positive(b);
-    return;
-  }
-  constexpr std::uint32_t B1 = 715094163;
-  const __m128i tbi = _mm_set_epi64x(static_cast<long long>(static_cast<std::uint64_t>(hb / 3 + B1) << 32),
-                                     static_cast<long long>(static_cast<std::uint64_t>(ha / 3 + B1) << 32));
-  __m128d t = _mm_castsi128_pd(tbi);
-  const __m128d x = _mm_set_pd(b, a);
-  const __m128d P0 = _mm_set1_pd(1.87595182427177009643), P1 = _mm_set1_pd(-1.88497979543377169875),
-                P2 = _mm_set1_pd(1.621429720105354466140), P3 = _mm_set1_pd(-0.758397934778766047437),
-                P4 = _mm_set1_pd(0.145996192886612446982);
+namespace detail {
+// Both lanes of a packed constant, 16-byte aligned: one load (or a memory
+// operand) instead of the scalar load and unpack that _mm_set1_pd compiles to.
+struct alignas(16) Packed2 {
+  double v[2];
+  __m128d get() const { return _mm_load_pd(v); }
+};
+inline constexpr Packed2 kCbrtP0{{1.87595182427177009643, 1.87595182427177009643}},
+    kCbrtP1{{-1.88497979543377169875, -1.88497979543377169875}},
+    kCbrtP2{{1.621429720105354466140, 1.621429720105354466140}},
+    kCbrtP3{{-0.758397934778766047437, -0.758397934778766047437}},
+    kCbrtP4{{0.145996192886612446982, 0.145996192886612446982}};
+
+// cbrt_positive of both lanes of x, each finite, positive and normal: the
+// same operations as cbrt_positive lane by lane, the guess from the exponent
+// bits included (hx / 3 as (hx 0xaaaaaaab) >> 33 by pmuludq, which is what the
+// compiler makes of the scalar division; hx / 3 + B1 < 2^32, so the 64-bit
+// add equals the 32-bit one). Bit for bit cbrt_positive (tests/hot_path_test.cpp).
+inline __m128d cbrt_positive_packed(__m128d x) {
+  constexpr long long B1 = 715094163;  // (1023 - 1023/3 - 0.03306235651) 2^20
+  const __m128i hx = _mm_srli_epi64(_mm_castpd_si128(x), 32);
+  const __m128i q = _mm_srli_epi64(_mm_mul_epu32(hx, _mm_set1_epi64x(0xaaaaaaabll)), 33);
+  __m128d t = _mm_castsi128_pd(_mm_slli_epi64(_mm_add_epi64(q, _mm_set1_epi64x(B1)), 32));
   __m128d r = _mm_mul_pd(_mm_mul_pd(t, t), _mm_div_pd(t, x));
-  const __m128d lo = _mm_add_pd(P0, _mm_mul_pd(r, _mm_add_pd(P1, _mm_mul_pd(r, P2))));
-  const __m128d hi = _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(r, r), r), _mm_add_pd(P3, _mm_mul_pd(r, P4)));
+  const __m128d lo = _mm_add_pd(kCbrtP0.get(), _mm_mul_pd(r, _mm_add_pd(kCbrtP1.get(), _mm_mul_pd(r, kCbrtP2.get()))));
+  const __m128d hi =
+      _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(r, r), r), _mm_add_pd(kCbrtP3.get(), _mm_mul_pd(r, kCbrtP4.get())));
   t = _mm_mul_pd(t, _mm_add_pd(lo, hi));
   __m128i tb = _mm_castpd_si128(t);
   tb = _mm_and_si128(_mm_add_epi64(tb, _mm_set1_epi64x(0x80000000ll)),
@@ -88,13 +88,34 @@ inline void cbrt_positive_pair(double a, double b, double& ra, double& rb) {
   r = _mm_div_pd(x, s);
   const __m128d w = _mm_add_pd(t, t);
   r = _mm_div_pd(_mm_sub_pd(r, t), _mm_add_pd(w, r));
-  const __m128d out = _mm_add_pd(t, _mm_mul_pd(t, r));
-  ra = _mm_cvtsd_f64(out);
-  rb = _mm_cvtsd_f64(_mm_unpackhi_pd(out, out));
-#else
+  return _mm_add_pd(t, _mm_mul_pd(t, r));
+}
+
+// Both lanes of x in cbrt_positive's fast range [DBL_MIN, inf) (false for NaN).
+inline bool cbrt_fast_range(__m128d x) {
+  const __m128d ok = _mm_and_pd(_mm_cmpge_pd(x, _mm_set1_pd(0x1p-1022)), _mm_cmplt_pd(x, _mm_set1_pd(HUGE_VAL)));
+  return _mm_movemask_pd(ok) == 3;
+}
+}  // namespace detail
+#endif
+
+// cbrt_positive of two numbers at once: the same operations as cbrt_positive,
+// lane by lane in SSE2 registers (detail::cbrt_positive_packed), so bit for
+// bit cbrt_positive(a), cbrt_positive(b) (tests/hot_path_test.cpp) for about
+// the instructions of one. Either input outside cbrt_positive's fast range:
+// both through cbrt_positive.
+inline void cbrt_positive_pair(double a, double b, double& ra, double& rb) {
+#if defined(__SSE2__)
+  const __m128d x = _mm_set_pd(b, a);
+  if (detail::cbrt_fast_range(x)) {
+    const __m128d out = detail::cbrt_positive_packed(x);
+    ra = _mm_cvtsd_f64(out);
+    rb = _mm_cvtsd_f64(_mm_unpackhi_pd(out, out));
+    return;
+  }
+#endif
   ra = cbrt_positive(a);
   rb = cbrt_positive(b);
-#endif
 }
 
 class Power {
@@ -209,15 +230,29 @@ inline SigPair sig_pair_5_3(double x) {
   return x > 0 ? SigPair{ya, yb} : SigPair{-ya, -yb};
 }
 
-// sig_pair_5_3 of two numbers with one cbrt_positive_pair: bit for bit
-// sig_pair_5_3(x), sig_pair_5_3(y).
+// sig_pair_5_3 of two numbers in one SSE2 pass: bit for bit sig_pair_5_3(x),
+// sig_pair_5_3(y). When both |x|, |y| are in cbrt_positive's fast range (the
+// hot path's case) everything stays packed: |x| and the sign bit by masks,
+// r = cbrt_positive_packed(|x|), |x| r^2 and r, and the sign put back by OR
+// (both are >= 0 or +0 after an underflow, so OR is the negation of the
+// scalar form). Otherwise (a zero, subnormal, inf or NaN): sig_pair_5_3 each.
 inline void sig_pair_5_3_two(double x, double y, SigPair& px, SigPair& py) {
-  const double ax = std::fabs(x), ay = std::fabs(y);
-  double rx, ry;
-  cbrt_positive_pair(ax, ay, rx, ry);  // 0 (out of the fast range): cbrt_positive's std::cbrt, unused below
-  const double xa = ax * (rx * rx), ya = ay * (ry * ry);
-  px = x == 0.0 ? SigPair{} : x > 0 ? SigPair{xa, rx} : SigPair{-xa, -rx};
-  py = y == 0.0 ? SigPair{} : y > 0 ? SigPair{ya, ry} : SigPair{-ya, -ry};
+#if defined(__SSE2__)
+  const __m128d v = _mm_set_pd(y, x);
+  const __m128d sign = _mm_set1_pd(-0.0);
+  const __m128d a = _mm_andnot_pd(sign, v);
+  if (detail::cbrt_fast_range(a)) {
+    const __m128d r = detail::cbrt_positive_packed(a);
+    const __m128d sg = _mm_and_pd(sign, v);
+    const __m128d first = _mm_or_pd(_mm_mul_pd(a, _mm_mul_pd(r, r)), sg);
+    const __m128d second = _mm_or_pd(r, sg);
+    px = SigPair{_mm_cvtsd_f64(first), _mm_cvtsd_f64(second)};
+    py = SigPair{_mm_cvtsd_f64(_mm_unpackhi_pd(first, first)), _mm_cvtsd_f64(_mm_unpackhi_pd(second, second))};
+    return;
+  }
+#endif
+  px = sig_pair_5_3(x);
+  py = sig_pair_5_3(y);
 }
 
 }  // namespace usv

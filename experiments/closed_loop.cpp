@@ -48,7 +48,12 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
   const double* xo = x.data() + 6 + nc_;
   double* xo_dot = dx.data() + 6 + nc_;
   s_.observer->evaluate(t, vs, xo, est, xo_dot);
-  ControlDiagnostics diag;
+  // Recorded: the diagnostics straight into the record, from a fresh one (a
+  // controller writes only its own extras). Otherwise into the per-thread
+  // scratch record of the stages (ClosedLoop::stage_derivative): a node reads
+  // only ue, ve and b_guarded, which every controller writes.
+  if (rec) rec->diag = ControlDiagnostics{};
+  ControlDiagnostics& diag = rec ? rec->diag : stage_diagnostics();
   const Vec3 tau_cmd = s_.controller->compute(t, vs, ref, est, x.data() + 6, dx.data() + 6, diag);
   const Vec3 tau = vessel_.apply_limits(tau_cmd);
   s_.observer->add_input(vs, tau, xo, xo_dot);
@@ -72,7 +77,6 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
     rec->tau_cmd = tau_cmd;
     rec->tau_d = in.tau_d;
     rec->tau_d_hat = est.tau_d_hat;
-    rec->diag = diag;
     rec->saturated = vessel_.saturated(tau_cmd);
     rec->has_state_estimate = s_.observer->state_estimate(vs, xo, rec->eta_hat, rec->nu_hat);
   }
@@ -104,30 +108,10 @@ void ClosedLoop::derivative(double t, const StateVec& x, StateVec& dx, Sample* r
   derivative(time_inputs(t), x, dx, rec, info);
 }
 
-void ClosedLoop::derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
-  if (rec || info) {  // a node: recorded
-    const Vec3 tau = control(in, x, dx, rec, info);
-    plant_derivative(in, x, tau, dx, info);
-    return;
-  }
-  // An RK stage, nothing recorded: control() and plant_derivative() fused, the
-  // vessel state read once and the plant's derivative written straight into
-  // dx. The same calls with the same arguments, in the same order.
-  const VesselState vs = vessel_state(x);
-  const double* xo = x.data() + 6 + nc_;
-  double* const out = dx.data();
-  double* xo_dot = out + 6 + nc_;
-  DisturbanceEstimate est;
-  s_.observer->evaluate(in.t, vs, xo, est, xo_dot);
-  ControlDiagnostics diag;
-  const Vec3 tau = vessel_.apply_limits(s_.controller->compute(in.t, vs, in.ref, est, x.data() + 6, out + 6, diag));
-  s_.observer->add_input(vs, tau, xo, xo_dot);
-  Vec3 eta_dot, nu_dot;
-  vessel_.derivative(vs, tau, in.tau_d, eta_dot, nu_dot);
-  for (int i = 0; i < 3; ++i) {
-    out[i] = eta_dot[i];
-    out[3 + i] = nu_dot[i];
-  }
+void ClosedLoop::node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec,
+                                 StepInfo* info) const {
+  const Vec3 tau = control(in, x, dx, rec, info);
+  plant_derivative(in, x, tau, dx, info);
 }
 
 }  // namespace usv

@@ -21,6 +21,13 @@ struct TimeInputs {
   Vec3 tau_d = Vec3::Zero();
 };
 
+inline VesselState vessel_state(const StateVec& x) {
+  VesselState s;
+  s.eta = x.segment<3>(0);
+  s.nu = x.segment<3>(3);
+  return s;
+}
+
 class ClosedLoop {
  public:
   explicit ClosedLoop(const Scenario& s);
@@ -35,7 +42,13 @@ class ClosedLoop {
   void derivative(double t, const StateVec& x, StateVec& dx, Sample* rec = nullptr, StepInfo* info = nullptr) const;
   // The same with the time inputs given (in = time_inputs(t), e.g. from a TimeInputCache).
   void derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec = nullptr,
-                  StepInfo* info = nullptr) const;
+                  StepInfo* info = nullptr) const {
+    if (rec || info) {
+      node_derivative(in, x, dx, rec, info);
+    } else {
+      stage_derivative(in, x, dx);
+    }
+  }
   TimeInputs time_inputs(double t) const;
   void time_inputs(double t, TimeInputs& out) const;  // the same, written into `out`
 
@@ -54,6 +67,39 @@ class ClosedLoop {
   const Scenario& scenario() const { return s_; }
 
  private:
+  // Where a stage's controller writes the diagnostics nobody reads: one
+  // scratch record per thread instead of a fresh one, whose default
+  // initialisation (15 stores, not removable across the virtual call) every
+  // stage would pay for.
+  static ControlDiagnostics& stage_diagnostics() {
+    static thread_local ControlDiagnostics scratch;
+    return scratch;
+  }
+  // A node (recorded): control() then plant_derivative().
+  void node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
+  // An RK stage, nothing recorded: control() and plant_derivative() fused, the
+  // vessel state read once and the plant's derivative written straight into
+  // dx; the same calls with the same arguments, in the same order. Inline
+  // (fourth hot-path round): the integrator's system calls it without one
+  // more call frame per stage.
+  void stage_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx) const {
+    const VesselState vs = vessel_state(x);
+    const double* xo = x.data() + 6 + nc_;
+    double* const out = dx.data();
+    double* xo_dot = out + 6 + nc_;
+    DisturbanceEstimate est;
+    s_.observer->evaluate(in.t, vs, xo, est, xo_dot);
+    const Vec3 tau =
+        vessel_.apply_limits(s_.controller->compute(in.t, vs, in.ref, est, x.data() + 6, out + 6, stage_diagnostics()));
+    s_.observer->add_input(vs, tau, xo, xo_dot);
+    Vec3 eta_dot, nu_dot;
+    vessel_.derivative(vs, tau, in.tau_d, eta_dot, nu_dot);
+    for (int i = 0; i < 3; ++i) {
+      out[i] = eta_dot[i];
+      out[3 + i] = nu_dot[i];
+    }
+  }
+
   Scenario s_;  // a copy: shares the immutable plug-ins, so the loop outlives its argument
   Vessel vessel_;
   int nc_, no_, n_;
@@ -101,12 +147,5 @@ class TimeInputCache {
   std::uint64_t bits_ = 0;
   bool valid_ = false;
 };
-
-inline VesselState vessel_state(const StateVec& x) {
-  VesselState s;
-  s.eta = x.segment<3>(0);
-  s.nu = x.segment<3>(3);
-  return s;
-}
 
 }  // namespace usv

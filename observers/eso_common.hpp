@@ -31,7 +31,9 @@ inline void init_state(const VesselState& x0, bool zero_velocity, double* xo) {
 
 // F1^ = J' nu^ + J M^-1 (-C(nu) nu^ - D nu^), nu^ = J^T z2^, J' = r S J (eq. 16-17).
 // C uses the measured nu (full-state feedback), the velocity terms use nu^.
-// c, s = cos psi, sin psi of the measured heading.
+// c, s = cos psi, sin psi of the measured heading. J' nu^ = r S J J^T z2^ =
+// r S z2^ = r (-z2y^, z2x^, 0): formed so since the fourth hot-path round
+// (before, through nu^: the same up to the rounding of c^2 + s^2 = 1).
 inline void f1_hat(const VesselParams& m, const VesselState& x, double c, double s, const double* xo,
                    double F1[3]) {
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
@@ -41,8 +43,8 @@ inline void f1_hat(const VesselParams& m, const VesselState& x, double c, double
   const double b0 = (m22 * v * rh - m.d11 * uh) / m11;
   const double b1 = (-m11 * u * rh - m.d22 * vh) / m22;
   const double b2 = (-m22 * v * uh + m11 * u * vh - m.d33 * rh) / m33;
-  F1[0] = r * (-s * uh - c * vh) + c * b0 - s * b1;
-  F1[1] = r * (c * uh - s * vh) + s * b0 + c * b1;
+  F1[0] = -r * z2y + (c * b0 - s * b1);
+  F1[1] = r * z2x + (s * b0 + c * b1);
   F1[2] = b2;
 }
 

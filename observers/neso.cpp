@@ -38,17 +38,14 @@ void Neso::init_state(const VesselState& x0, double* xo) const {
   eso::init_state(x0, p_.init == "zero", xo);
 }
 
-void Neso::evaluate(double, const VesselState& x, const double* xo, DisturbanceEstimate& est,
-                    double* xo_dot) const {
+void Neso::evaluate(double, const VesselState& __restrict x, const double* __restrict z, DisturbanceEstimate& __restrict est,
+                    double* __restrict xo_dot) const {
   const CosSin cs = heading_cos_sin(x.eta[2]);  // shared with the plant and controller of this stage
   const double c = cs.c, s = cs.s;
 
-  // Everything is computed into locals and stored at the end: xo_dot and est
-  // could alias the inputs as far as the compiler knows, so a store in between
-  // would force it to reload (or version) every input read after it. The
-  // arithmetic is the same, in the same order.
-  double z[eso::kStateSize];
-  for (int i = 0; i < eso::kStateSize; ++i) z[i] = xo[i];
+  // The state z (z1^, z2^, z3^), its derivative xo_dot and est do not overlap
+  // (__restrict: the closed loop hands disjoint slices of its vectors), so the
+  // stores below need not force the compiler to reload or copy the inputs.
 
   // gamma fal (eq. 17-18); on fal's linear branch gamma e / delta^(1-a) with the
   // quotient gamma / delta^(1-a) formed at construction (third hot-path round:
@@ -65,16 +62,12 @@ void Neso::evaluate(double, const VesselState& x, const double* xo, DisturbanceE
   }
   double F1[3];
   eso::f1_hat(m_, x, c, s, z, F1);  // eq. 16-17
-  double out[eso::kStateSize];
   for (int i = 0; i < 3; ++i) {
-    out[i] = z[3 + i] + p_.gamma1[i] * e1[i];
-    out[3 + i] = z[6 + i] + F1[i] + g2chi2[i];
-    out[6 + i] = z3_dot[i];
+    xo_dot[i] = z[3 + i] + p_.gamma1[i] * e1[i];
+    xo_dot[3 + i] = z[6 + i] + F1[i] + g2chi2[i];
+    xo_dot[6 + i] = z3_dot[i];
   }
-  DisturbanceEstimate e;
-  eso::tau_d_hat(m_, x.nu[2], c, s, z, z3_dot, paper_form_, e);
-  for (int i = 0; i < eso::kStateSize; ++i) xo_dot[i] = out[i];
-  est = e;
+  eso::tau_d_hat(m_, x.nu[2], c, s, z, z3_dot, paper_form_, est);
 }
 
 void Neso::add_input(const VesselState& x, const Vec3& tau, const double*, double* xo_dot) const {
