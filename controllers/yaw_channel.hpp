@@ -38,6 +38,18 @@ inline double guard_b(double b, double b_min, bool& guarded) {
   return b;
 }
 
+// The model products of eq. 42, formed once at construction (the same
+// products yaw_h formed per call: its results are bit for bit unchanged).
+struct YawConstants {
+  double m11_minus_m22 = 0, m22_m33 = 0, d22_m33 = 0, m11_m33 = 0, m11_d33 = 0, m11_m22_minus_m11 = 0;
+  double inv_m11 = 0, inv_m22 = 0;  // the reciprocals of the model v', u' (yaw_channel with constants)
+  YawConstants() = default;
+  explicit YawConstants(const VesselParams& m)
+      : m11_minus_m22(m.m11 - m.m22), m22_m33(m.m22 * m.m33), d22_m33(m.d22 * m.m33), m11_m33(m.m11 * m.m33),
+        m11_d33(m.m11 * m.d33), m11_m22_minus_m11(m.m11 * (m.m22 - m.m11)), inv_m11(1.0 / m.m11),
+        inv_m22(1.0 / m.m22) {}
+};
+
 // Header-inline (as virtual_law is): every controller calls these once per RK
 // stage, and inlined into compute() their inputs stay in registers instead of
 // passing through a YawChannel in memory. The same expressions in the same
@@ -46,6 +58,27 @@ inline double guard_b(double b, double b_min, bool& guarded) {
 // controller may form it (and ve') before its surge law.
 inline double yaw_v_dot(const VesselParams& model, const VesselState& x, const DisturbanceEstimate& dh) {
   return (-model.m11 * x.nu[0] * x.nu[2] - model.d22 * x.nu[1] + dh.tau_d_hat[1]) / model.m22;
+}
+
+// With the constants of the model (fourth hot-path round): v' and u' multiply
+// by the reciprocals of m22, m11 instead of dividing, within an ulp of the
+// quotients of the forms without them.
+inline double yaw_v_dot(const VesselParams& model, const YawConstants& k, const VesselState& x,
+                        const DisturbanceEstimate& dh) {
+  return (-model.m11 * x.nu[0] * x.nu[2] - model.d22 * x.nu[1] + dh.tau_d_hat[1]) * k.inv_m22;
+}
+inline YawChannel yaw_channel(const VesselParams& model, const YawConstants& k, const VesselState& x,
+                              const VirtualLaw& w, const DisturbanceEstimate& dh, double tau_u, double b_min) {
+  const double m11 = model.m11, m22 = model.m22;
+  const double d11 = model.d11;
+  const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
+  YawChannel y;
+  y.v_dot = yaw_v_dot(model, k, x, dh);                                    // eq. 3
+  y.u_dot = (m22 * v * r - d11 * u + tau_u + dh.tau_d_hat[0]) * k.inv_m11;  // eq. 3
+  y.ve_dot = y.v_dot - w.alpha_v_dot;
+  y.b_raw = m22 * w.alpha_u - m11 * u;
+  y.b = guard_b(y.b_raw, b_min, y.guarded);
+  return y;
 }
 
 inline YawChannel yaw_channel(const VesselParams& model, const VesselState& x, const VirtualLaw& w,
@@ -61,16 +94,6 @@ inline YawChannel yaw_channel(const VesselParams& model, const VesselState& x, c
   y.b = guard_b(y.b_raw, b_min, y.guarded);
   return y;
 }
-
-// The model products of eq. 42, formed once at construction (the same
-// products yaw_h formed per call: its results are bit for bit unchanged).
-struct YawConstants {
-  double m11_minus_m22 = 0, m22_m33 = 0, d22_m33 = 0, m11_m33 = 0, m11_d33 = 0, m11_m22_minus_m11 = 0;
-  YawConstants() = default;
-  explicit YawConstants(const VesselParams& m)
-      : m11_minus_m22(m.m11 - m.m22), m22_m33(m.m22 * m.m33), d22_m33(m.d22 * m.m33), m11_m33(m.m11 * m.m33),
-        m11_d33(m.m11 * m.d33), m11_m22_minus_m11(m.m11 * (m.m22 - m.m11)) {}
-};
 
 // h of eq. 42 with the controller's alpha_u' and omega'. `bracket` is added
 // inside m22 m33 (r alpha_u' - omega' + bracket): binn_ntsm's reaching term

@@ -17,6 +17,17 @@ namespace usv::eso {
 
 constexpr int kStateSize = 9;
 
+// The nominal model as the ESOs read it: M, D and M^-1 as reciprocals formed
+// once (fourth hot-path round: the evaluations multiply instead of divide,
+// within an ulp of the quotients).
+struct Model {
+  double m11, m22, m33, d11, d22, d33;
+  double im11, im22, im33;  // 1/m11, 1/m22, 1/m33
+  explicit Model(const VesselParams& p)
+      : m11(p.m11), m22(p.m22), m33(p.m33), d11(p.d11), d22(p.d22), d33(p.d33), im11(1.0 / p.m11),
+        im22(1.0 / p.m22), im33(1.0 / p.m33) {}
+};
+
 // z1^(0) = eta(0), z2^(0) = J(psi0) nu(0) (or 0 with `zero_velocity`), z3^(0) = 0
 // (docs/mathematics.md section 4; the paper is silent).
 inline void init_state(const VesselState& x0, bool zero_velocity, double* xo) {
@@ -34,15 +45,15 @@ inline void init_state(const VesselState& x0, bool zero_velocity, double* xo) {
 // c, s = cos psi, sin psi of the measured heading. J' nu^ = r S J J^T z2^ =
 // r S z2^ = r (-z2y^, z2x^, 0): formed so since the fourth hot-path round
 // (before, through nu^: the same up to the rounding of c^2 + s^2 = 1).
-inline void f1_hat(const VesselParams& m, const VesselState& x, double c, double s, const double* xo,
+inline void f1_hat(const Model& m, const VesselState& x, double c, double s, const double* xo,
                    double F1[3]) {
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
-  const double m11 = m.m11, m22 = m.m22, m33 = m.m33;
+  const double m11 = m.m11, m22 = m.m22;
   const double z2x = xo[3], z2y = xo[4], z2r = xo[5];
   const double uh = c * z2x + s * z2y, vh = -s * z2x + c * z2y, rh = z2r;
-  const double b0 = (m22 * v * rh - m.d11 * uh) / m11;
-  const double b1 = (-m11 * u * rh - m.d22 * vh) / m22;
-  const double b2 = (-m22 * v * uh + m11 * u * vh - m.d33 * rh) / m33;
+  const double b0 = (m22 * v * rh - m.d11 * uh) * m.im11;
+  const double b1 = (-m11 * u * rh - m.d22 * vh) * m.im22;
+  const double b2 = (-m22 * v * uh + m11 * u * vh - m.d33 * rh) * m.im33;
   F1[0] = -r * z2y + (c * b0 - s * b1);
   F1[1] = r * z2x + (s * b0 + c * b1);
   F1[2] = b2;
@@ -52,7 +63,7 @@ inline void f1_hat(const VesselParams& m, const VesselState& x, double c, double
 //  corrected: tau_d^ = M J^T z3^ (inverts d = J M^-1 tau_d), tau_d^' = M (J'^T z3^ + J^T z3^'),
 //             J'^T = -r J^T S;
 //  paper:     tau_d^ = J^T M z3^ (the paper's J^-1 M d^), differentiated likewise.
-inline void tau_d_hat(const VesselParams& m, double r, double c, double s, const double* xo,
+inline void tau_d_hat(const Model& m, double r, double c, double s, const double* xo,
                       const double z3_dot[3], bool paper_form, DisturbanceEstimate& est) {
   const double m11 = m.m11, m22 = m.m22, m33 = m.m33;
   const double z3x = xo[6], z3y = xo[7], z3r = xo[8];
@@ -72,13 +83,13 @@ inline void tau_d_hat(const VesselParams& m, double r, double c, double s, const
 }
 
 // The input term of z2^': F2 tau = J M^-1 tau.
-inline void add_input(const VesselParams& m, const VesselState& x, const Vec3& tau, double* xo_dot) {
+inline void add_input(const Model& m, const VesselState& x, const Vec3& tau, double* xo_dot) {
   const CosSin cs = heading_cos_sin(x.eta[2]);  // the heading of evaluate(): memoised
   const double c = cs.c, s = cs.s;
-  const double a0 = tau[0] / m.m11, a1 = tau[1] / m.m22;
+  const double a0 = tau[0] * m.im11, a1 = tau[1] * m.im22;
   xo_dot[3] += c * a0 - s * a1;
   xo_dot[4] += s * a0 + c * a1;
-  xo_dot[5] += tau[2] / m.m33;
+  xo_dot[5] += tau[2] * m.im33;
 }
 
 // eta^ = z1^, nu^ = J^T z2^.

@@ -12,6 +12,7 @@
 
 #include <string>
 
+#include "observers/eso_common.hpp"
 #include "observers/observer.hpp"
 
 namespace usv {
@@ -46,7 +47,7 @@ class Leso final : public Observer {
 
  private:
   LesoParams p_;
-  VesselParams m_;
+  eso::Model m_;
   bool paper_form_;
   Vec3 g1_, g2_, g3_;  // 3 w0, 3 w0^2, w0^3
 };

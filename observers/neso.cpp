@@ -51,15 +51,20 @@ void Neso::evaluate(double, const VesselState& __restrict x, const double* __res
   // quotient gamma / delta^(1-a) formed at construction (third hot-path round:
   // one multiplication instead of a division and a multiplication, equal up
   // to rounding).
+  // Every channel on the linear branch first, without a branch per channel
+  // (fourth hot-path round: a converged observer's |e1| stays below delta),
+  // then the channels beyond delta redone out of line: the same values.
   const double delta = p_.fal_delta;
   double e1[3], g2chi2[3], z3_dot[3];
+  bool all_linear = true;
 #pragma GCC unroll 3  // three channels: e1, g2chi2, z3_dot stay in registers
   for (int i = 0; i < 3; ++i) {
     e1[i] = x.eta[i] - z[i];
-    const bool linear = std::fabs(e1[i]) <= delta;
-    g2chi2[i] = linear ? g2_lin2_[i] * e1[i] : p_.gamma2[i] * sig(e1[i], pow2_[i]);
-    z3_dot[i] = linear ? g3_lin3_[i] * e1[i] : p_.gamma3[i] * sig(e1[i], pow3_[i]);  // eq. 17
+    all_linear &= std::fabs(e1[i]) <= delta;
+    g2chi2[i] = g2_lin2_[i] * e1[i];
+    z3_dot[i] = g3_lin3_[i] * e1[i];  // eq. 17
   }
+  if (!all_linear) fal_beyond_delta(e1, g2chi2, z3_dot);
   double F1[3];
   eso::f1_hat(m_, x, c, s, z, F1);  // eq. 16-17
   for (int i = 0; i < 3; ++i) {
@@ -70,7 +75,16 @@ void Neso::evaluate(double, const VesselState& __restrict x, const double* __res
   eso::tau_d_hat(m_, x.nu[2], c, s, z, z3_dot, paper_form_, est);
 }
 
-void Neso::add_input(const VesselState& x, const Vec3& tau, const double*, double* xo_dot) const {
+void Neso::fal_beyond_delta(const double e1[3], double g2chi2[3], double z3_dot[3]) const {
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(e1[i]) <= p_.fal_delta) continue;
+    g2chi2[i] = p_.gamma2[i] * sig(e1[i], pow2_[i]);
+    z3_dot[i] = p_.gamma3[i] * sig(e1[i], pow3_[i]);  // eq. 17
+  }
+}
+
+void Neso::add_input(const VesselState& __restrict x, const Vec3& __restrict tau, const double*,
+                     double* __restrict xo_dot) const {
   eso::add_input(m_, x, tau, xo_dot);  // F2 tau = J M^-1 tau
 }
 

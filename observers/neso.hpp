@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/power.hpp"
+#include "observers/eso_common.hpp"
 #include "observers/observer.hpp"
 
 namespace usv {
@@ -43,8 +44,12 @@ class Neso final : public Observer {
   json to_json() const override;
 
  private:
+  // gamma2 fal, gamma3 fal (eq. 17-18) of the channels with |e1| > delta:
+  // sig powers, out of the inlined linear path of evaluate().
+  [[gnu::noinline]] void fal_beyond_delta(const double e1[3], double g2chi2[3], double z3_dot[3]) const;
+
   NesoParams p_;
-  VesselParams m_;
+  eso::Model m_;
   bool paper_form_;
   Vec3 lin2_, lin3_;  // fal's linear-branch divisors delta^(1 - alpha), eq. 18
   Vec3 g2_lin2_, g3_lin3_;  // gamma2 / lin2_, gamma3 / lin3_ (the linear branch of gamma fal)

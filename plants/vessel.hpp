@@ -65,7 +65,7 @@ inline Vec3 lumped_disturbance(const VesselParams& nominal, const VesselParams& 
 // The vessel, immutable: one instance serves every thread.
 class Vessel {
  public:
-  explicit Vessel(const VesselParams& p) : p_(p) {}
+  explicit Vessel(const VesselParams& p) : p_(p), inv_m11_(1.0 / p.m11), inv_m22_(1.0 / p.m22), inv_m33_(1.0 / p.m33) {}
   const VesselParams& params() const { return p_; }
 
   // The plant clips the commanded input to the actuator limits (docs/mathematics.md section 1).
@@ -91,9 +91,11 @@ class Vessel {
     eta_dot[0] = u * c - v * sn;
     eta_dot[1] = u * sn + v * c;
     eta_dot[2] = r;
-    nu_dot[0] = (p_.m22 * v * r - p_.d11 * u + tau[0] + tau_d[0]) / p_.m11;
-    nu_dot[1] = (-p_.m11 * u * r - p_.d22 * v + tau_d[1]) / p_.m22;
-    nu_dot[2] = ((p_.m11 - p_.m22) * u * v - p_.d33 * r + tau[2] + tau_d[2]) / p_.m33;
+    // M^-1 as the reciprocals formed at construction (fourth hot-path round:
+    // a multiplication instead of a division, within an ulp of the quotient).
+    nu_dot[0] = (p_.m22 * v * r - p_.d11 * u + tau[0] + tau_d[0]) * inv_m11_;
+    nu_dot[1] = (-p_.m11 * u * r - p_.d22 * v + tau_d[1]) * inv_m22_;
+    nu_dot[2] = ((p_.m11 - p_.m22) * u * v - p_.d33 * r + tau[2] + tau_d[2]) * inv_m33_;
   }
 
   double kinetic_energy(const Vec3& nu) const {
@@ -102,6 +104,7 @@ class Vessel {
 
  private:
   VesselParams p_;
+  double inv_m11_, inv_m22_, inv_m33_;  // 1/m11, 1/m22, 1/m33 of p_
 };
 
 }  // namespace usv
