@@ -39,17 +39,25 @@ void rk4_step_dynamic(F&& f, double t, double h, double t_end, const Vec& x, con
   out = x + (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
 }
 
+// A StateVec's entries start at its own address, which Eigen aligns to 16
+// bytes (its storage is a fixed-capacity array of 48 doubles), so fixed-size
+// views of it may be declared aligned.
+static_assert(alignof(StateVec) >= 16, "StateVec storage is not 16-byte aligned");
+
 // The same step for a StateVec of length N, the vector updates on fixed-size
 // views: the same expressions, element by element in the same operation order
 // (bit-identical, tests/hot_path_test.cpp), without the run-time length checks
 // and loop counters of the dynamic-size form (the closed loop's 16 and 18
-// entries are 8 and 9 SSE2 packets).
+// entries are 8 and 9 SSE2 packets). The views are declared 16-byte aligned
+// (see above): SSE2 arithmetic then reads an operand straight from memory
+// instead of an unaligned load first, 3 instructions fewer per packet of the
+// final update and 1 fewer per packet of each stage update.
 template <int N, class F>
 void rk4_step_fixed(F&& f, double t, double h, double t_end, const StateVec& x, const StateVec& k1,
                     Rk4Workspace<StateVec>& w, StateVec& out) {
   using V = Eigen::Matrix<double, N, 1>;
-  using In = Eigen::Map<const V>;
-  using Out = Eigen::Map<V>;
+  using In = Eigen::Map<const V, Eigen::Aligned16>;
+  using Out = Eigen::Map<V, Eigen::Aligned16>;
   const double h2 = 0.5 * h;
   const double tm = t + h2;
   const In xs(x.data());
