@@ -20,15 +20,25 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// NaN/Inf or a state beyond the sane bound. Returns the offending index or -1.
-int divergence_index(const StateVec& x, double bound) {
-  // Fast path, once per step: |x_i| <= min(bound, DBL_MAX) is false exactly for
-  // NaN, inf and beyond-bound entries.
-  if (all_within(x, std::min(bound, std::numeric_limits<double>::max()))) return -1;
+// The first entry of x that is NaN, inf or beyond the sane bound; -1 if none.
+int first_divergent(const StateVec& x, double bound) {
   for (int i = 0; i < x.size(); ++i)
     if (!std::isfinite(x[i]) || std::fabs(x[i]) > bound) return i;
   return -1;
 }
+
+// NaN/Inf or a state beyond the sane bound. Returns the offending index or -1.
+// Fast path, once per step: |x_i| <= lim = min(bound, DBL_MAX) (computed once
+// per run) is false exactly for NaN, inf and beyond-bound entries.
+class DivergenceCheck {
+ public:
+  explicit DivergenceCheck(double bound)
+      : bound_(bound), lim_(std::min(bound, std::numeric_limits<double>::max())) {}
+  int index(const StateVec& x) const { return all_within(x, lim_) ? -1 : first_divergent(x, bound_); }
+
+ private:
+  double bound_, lim_;
+};
 
 std::string divergence_reason(const StateVec& x, int i) {
   static const char* names[6] = {"x", "y", "psi", "u", "v", "r"};
@@ -171,8 +181,9 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
     if (progress) progress(st.t_end, sp.t_final);
     return st;
   };
+  const DivergenceCheck divergence(sp.divergence_bound);
   const StateVec x0 = loop.initial_state();
-  if (int i = divergence_index(x0, sp.divergence_bound); i >= 0) {
+  if (int i = divergence.index(x0); i >= 0) {
     mark_diverged(st, 0.0, "initial " + divergence_reason(x0, i));
     return finish();
   }
@@ -226,7 +237,7 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
       ++st.steps;
       if (guarded) ++st.b_guarded_steps;
       const StateVec& x = stepper->x();
-      if (int i = divergence_index(x, sp.divergence_bound); i >= 0) {
+      if (int i = divergence.index(x); i >= 0) {
         mark_diverged(st, r.t1, divergence_reason(x, i));
         break;
       }
