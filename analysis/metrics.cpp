@@ -8,8 +8,9 @@ namespace {
 double sq(double v) { return v * v; }
 }  // namespace
 
-// The integrands at one node, in the order of MetricsAccumulator::Integral.
-void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
+// The integrands at one node, in the order of MetricsAccumulator::Integral
+// (inline: on_step is its only caller, once per node).
+inline void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
   g[kIae] = s.ep;
   g[kIse] = s.ep * s.ep;
   g[kItae] = s.t * s.ep;
@@ -23,26 +24,35 @@ void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
     g[kDistErrExt + i] = sq(s.tau_d_hat[i] - s.tau_d[i]);
     g[kDistSq + i] = sq(s.tau_d_lumped[i]);
   }
+  for (int k = kIntegrals; k < kPadded; ++k) g[k] = 0.0;
 }
 
 void MetricsAccumulator::on_step(const StepInfo& s) {
   const double ep = s.ep;
-  Integrands g;
+  alignas(16) Integrands g;
   integrands(s, g);
   if (!have_prev_) {
     t0_ = s.t;
     have_prev_ = true;
     peak_tau_u_ = std::fabs(s.tau[0]);
     peak_tau_r_ = std::fabs(s.tau[2]);
+    g_prev_ = g;
   } else {
     const double h = s.t - t_prev_, hh = 0.5 * h;
-    for (int k = 0; k < kIntegrals; ++k) integral_[k] += hh * (g_prev_[k] + g[k]);
+    const double e2_prev = g_prev_[kIse];
+    // The trapezoid of every integral, and this node's integrands kept for the
+    // next one in the same pass.
+    for (int k = 0; k < kPadded; ++k) {
+      const double gk = g[k];
+      integral_[k] += hh * (g_prev_[k] + gk);
+      g_prev_[k] = gk;
+    }
     chattering_u_ += std::fabs(s.tau[0] - tau_prev_u_);
     chattering_r_ += std::fabs(s.tau[2] - tau_prev_r_);
     // The steady window [steady_start, end]: an interval straddling its start
     // contributes the part after it, with e_p^2 interpolated linearly there.
     if (s.t > steady_start_) {
-      double ta = t_prev_, e2a = g_prev_[kIse];
+      double ta = t_prev_, e2a = e2_prev;
       if (ta < steady_start_) {
         e2a += (g[kIse] - e2a) * (steady_start_ - ta) / h;
         ta = steady_start_;
@@ -64,7 +74,7 @@ void MetricsAccumulator::on_step(const StepInfo& s) {
   } else {
     peak_since_ = std::max(peak_since_, ep);
   }
-  if (s.ue * s.ue + s.ve * s.ve >= vband_ * vband_) {
+  if (s.ue * s.ue + s.ve * s.ve >= vband2_) {
     vel_settled_ = false;
   } else if (!vel_settled_) {
     vel_settled_ = true;
@@ -74,7 +84,6 @@ void MetricsAccumulator::on_step(const StepInfo& s) {
   t_prev_ = s.t;
   tau_prev_u_ = s.tau[0];
   tau_prev_r_ = s.tau[2];
-  g_prev_ = g;
 }
 
 RunMetrics MetricsAccumulator::result(const RunStatus& st) const {

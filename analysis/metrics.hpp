@@ -17,7 +17,7 @@ class MetricsAccumulator final : public SampleSink {
  public:
   // steady_start: where the window of rms_ep_steady begins ((1 - steady_fraction) t_final).
   MetricsAccumulator(double settling_band, double steady_start, double velocity_band = 0.1)
-      : band_(settling_band), steady_start_(steady_start), vband_(velocity_band) {}
+      : band_(settling_band), steady_start_(steady_start), vband2_(velocity_band * velocity_band) {}
   void on_step(const StepInfo& s) override;
   // The metrics so far; the step counts, divergence and wall time come from `st`.
   RunMetrics result(const RunStatus& st) const;
@@ -32,13 +32,18 @@ class MetricsAccumulator final : public SampleSink {
     kDistSq = kDistErrExt + 3,   // 3: tau_d,lumped^2
     kIntegrals = kDistSq + 3
   };
-  using Integrands = std::array<double, kIntegrals>;
+  // Padded to whole SSE2 packets (2 doubles) and 16-byte aligned, so that the
+  // trapezoid update is packet by packet with no scalar tail; the padding
+  // entry is 0 in every node's integrands and never read.
+  static constexpr int kPadded = (kIntegrals + 1) / 2 * 2;
+  using Integrands = std::array<double, kPadded>;
   static void integrands(const StepInfo& s, Integrands& g);
 
-  double band_, steady_start_, vband_;
+  double band_, steady_start_, vband2_;  // vband2_: velocity_band^2
   bool have_prev_ = false;
   double t0_ = 0, t_prev_ = 0, duration_ = 0, final_ep_ = 0;
-  Integrands integral_{}, g_prev_{};
+  alignas(16) Integrands integral_{};
+  alignas(16) Integrands g_prev_{};
   double tau_prev_u_ = 0, tau_prev_r_ = 0;
   double peak_tau_u_ = 0, peak_tau_r_ = 0, chattering_u_ = 0, chattering_r_ = 0;
   double ise_steady_ = 0, steady_duration_ = 0;
