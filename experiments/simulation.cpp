@@ -12,6 +12,7 @@
 #include "experiments/closed_loop.hpp"
 #include "experiments/state_checks.hpp"
 #include "integrators/integrator.hpp"
+#include "integrators/rk4.hpp"
 #include "integrators/sampled_data.hpp"
 
 namespace usv {
@@ -158,6 +159,14 @@ class OutputSchedule {
   bool last_ = false, pending_ = true;
 };
 
+// One step of the stepper from the node derivative f. RK4 on the continuous
+// loop is handed the model with its final type (it is the system the stepper
+// was initialised on), so that the stage derivatives are direct calls.
+StepResult step_of(Stepper& stepper, const LoopModel&, const StateVec& f) { return stepper.step(f); }
+StepResult step_of(Rk4Stepper& stepper, const ContinuousModel& model, const StateVec& f) {
+  return stepper.step_on(model, f);
+}
+
 IntegratorSettings integrator_settings(const SimulationParams& sp) {
   IntegratorSettings s;
   s.t_final = sp.t_final;
@@ -211,52 +220,63 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
     ++st.samples;
     out.advance();
   };
-  // The node evaluation, its checks, its output sample and its record: one place.
-  auto visit_node = [&](double t, const StateVec& x) {
-    const bool record = out.pending() && out.time() == t;
-    model->node(t, x, f, info, record ? &smp : nullptr, stepper->finished());
-    if (!info.command_finite || !all_finite(f)) {
-      mark_diverged(st, t, "control input or state derivative is not finite");
-      return false;
-    }
-    st.t_end = t;
-    if (record) emit(smp);
-    sink.on_step(info);
-    return true;
-  };
+  const bool report_progress = static_cast<bool>(progress);
+  // The loop over the nodes, for a stepper and a model of static types S and M:
+  // with the final classes of the common case (RK4 on the continuous loop, see
+  // below) their calls are direct and inlined instead of virtual.
+  auto run_steps = [&](auto& stp, auto& mdl) {
+    // The node evaluation, its checks, its output sample and its record: one place.
+    auto visit_node = [&](double t, const StateVec& x) {
+      const bool record = out.pending() && out.time() == t;
+      mdl.node(t, x, f, info, record ? &smp : nullptr, stp.finished());
+      if (!info.command_finite || !all_finite(f)) {
+        mark_diverged(st, t, "control input or state derivative is not finite");
+        return false;
+      }
+      st.t_end = t;
+      if (record) emit(smp);
+      sink.on_step(info);
+      return true;
+    };
 
-  double next_progress = 0.0;
-  if (visit_node(0.0, x0)) {
-    while (!stepper->finished()) {
+    double next_progress = 0.0;
+    if (!visit_node(0.0, x0)) return;
+    while (!stp.finished()) {
       const bool guarded = info.b_guarded;  // the control evaluation at this step's start
-      const StepResult r = stepper->step(f);
+      const StepResult r = step_of(stp, mdl, f);
       if (!r.ok) {
         mark_diverged(st, r.t0, r.error);
         break;
       }
       ++st.steps;
       if (guarded) ++st.b_guarded_steps;
-      const StateVec& x = stepper->x();
+      const StateVec& x = stp.x();
       if (int i = divergence.index(x); i >= 0) {
         mark_diverged(st, r.t1, divergence_reason(x, i));
         break;
       }
       while (out.pending() && out.time() < r.t1) {
-        const double t_out = stepper->dense_output(out.time(), xo);
-        model->output(t_out, xo, smp);
+        const double t_out = stp.dense_output(out.time(), xo);
+        mdl.output(t_out, xo, smp);
         emit(smp);
       }
       if (!visit_node(r.t1, x)) break;
       // SIGINT/SIGTERM: stop at the next step (a relaxed atomic load every 256 steps).
       if ((st.steps & 255) == 0) throw_if_interrupted();
-      if (progress && r.t1 >= next_progress) {
+      if (report_progress && r.t1 >= next_progress) {
         const auto t0 = Clock::now();
         progress(r.t1, sp.t_final);
         excluded += Clock::now() - t0;
         next_progress = r.t1 + sp.t_final / 100;
       }
     }
-  }
+  };
+  auto* rk4 = dynamic_cast<Rk4Stepper*>(stepper.get());
+  auto* continuous = dynamic_cast<ContinuousModel*>(model.get());
+  if (rk4 && continuous)
+    run_steps(*rk4, *continuous);
+  else
+    run_steps(*stepper, *model);
   st.rejected_steps = stepper->rejected_steps();
   return finish();
 }

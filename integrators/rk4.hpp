@@ -120,16 +120,30 @@ class Rk4Stepper final : public Stepper {
     x_[0] = x0;
     x_[1] = x0;
     ws_.resize(static_cast<int>(x0.size()));
+    fixed_ = x0.size() == 18 || x0.size() == 16 ? static_cast<int>(x0.size()) : 0;
   }
-  StepResult step(const StateVec& f0) override {
-    const double t = time(n_);
-    const OdeSystem& f = *f_;
+  StepResult step(const StateVec& f0) override { return step_on(*f_, f0); }
+  // step() with the system given to initialise() passed in with its static
+  // type: for a final class its derivative calls are direct, not virtual
+  // (experiments/simulation.cpp, RK4 on the continuous loop).
+  template <class System>
+  StepResult step_on(const System& f, const StateVec& f0) {
+    const double t = time(n_), t1 = time(n_ + 1);
+    auto rhs = [&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); };
     // Into the other buffer: the step's start stays available without a copy.
-    rk4_step_to([&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); }, t, dt_, time(n_ + 1),
-                x_[cur_], f0, ws_, x_[1 - cur_]);
+    // The state buffers and the workspace have the length fixed_ since
+    // initialise(), so only f0's length is checked here.
+    const StateVec& x = x_[cur_];
+    StateVec& out = x_[1 - cur_];
+    if (fixed_ == 18 && f0.size() == 18)
+      detail::rk4_step_fixed<18>(rhs, t, dt_, t1, x, f0, ws_, out);
+    else if (fixed_ == 16 && f0.size() == 16)
+      detail::rk4_step_fixed<16>(rhs, t, dt_, t1, x, f0, ws_, out);
+    else
+      rk4_step_to(rhs, t, dt_, t1, x, f0, ws_, out);
     cur_ = 1 - cur_;
     ++n_;
-    return StepResult{true, t, time(n_), {}};
+    return StepResult{true, t, t1, {}};  // t1 = time(n_)
   }
   double t() const override { return time(n_); }
   const StateVec& x() const override { return x_[cur_]; }
@@ -149,6 +163,7 @@ class Rk4Stepper final : public Stepper {
   double t0_ = 0;
   long n_ = 0;
   int cur_ = 0;
+  int fixed_ = 0;  // the closed-loop length of rk4_step_fixed (16 or 18), or 0
   StateVec x_[2];  // the current node and the previous one
   Rk4Workspace<StateVec> ws_;
 };
