@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 #include "core/types.hpp"
 #include "integrators/integrator.hpp"
@@ -112,11 +113,15 @@ void rk4_step(F&& f, double t, double h, Vec& x, const Vec& k1, Rk4Workspace<Vec
 class Rk4Stepper final : public Stepper {
  public:
   explicit Rk4Stepper(const IntegratorSettings& s) : dt_(s.dt), n_end_(std::lround(s.t_final / s.dt)) {}
+  // cur_ and prev_ point into this object's own buffers.
+  Rk4Stepper(const Rk4Stepper&) = delete;
+  Rk4Stepper& operator=(const Rk4Stepper&) = delete;
   void initialise(const OdeSystem& f, double t0, const StateVec& x0) override {
     f_ = &f;
     t0_ = t0;
     n_ = 0;
-    cur_ = 0;
+    cur_ = &x_[0];
+    prev_ = &x_[1];
     x_[0] = x0;
     x_[1] = x0;
     ws_.resize(static_cast<int>(x0.size()));
@@ -133,25 +138,25 @@ class Rk4Stepper final : public Stepper {
     // Into the other buffer: the step's start stays available without a copy.
     // The state buffers and the workspace have the length fixed_ since
     // initialise(), so only f0's length is checked here.
-    const StateVec& x = x_[cur_];
-    StateVec& out = x_[1 - cur_];
+    const StateVec& x = *cur_;
+    StateVec& out = *prev_;
     if (fixed_ == 18 && f0.size() == 18)
       detail::rk4_step_fixed<18>(rhs, t, dt_, t1, x, f0, ws_, out);
     else if (fixed_ == 16 && f0.size() == 16)
       detail::rk4_step_fixed<16>(rhs, t, dt_, t1, x, f0, ws_, out);
     else
       rk4_step_to(rhs, t, dt_, t1, x, f0, ws_, out);
-    cur_ = 1 - cur_;
+    std::swap(cur_, prev_);
     ++n_;
     return StepResult{true, t, t1, {}};  // t1 = time(n_)
   }
   double t() const override { return time(n_); }
-  const StateVec& x() const override { return x_[cur_]; }
+  const StateVec& x() const override { return *cur_; }
   bool finished() const override { return n_ >= n_end_; }
   double grid() const override { return dt_; }
   double dense_output(double t, StateVec& x) const override {
     const bool at_start = n_ > 0 && std::fabs(t - time(n_ - 1)) < std::fabs(t - time(n_));
-    x = x_[at_start ? 1 - cur_ : cur_];
+    x = at_start ? *prev_ : *cur_;
     return at_start ? time(n_ - 1) : time(n_);
   }
 
@@ -162,9 +167,12 @@ class Rk4Stepper final : public Stepper {
   const OdeSystem* f_ = nullptr;
   double t0_ = 0;
   long n_ = 0;
-  int cur_ = 0;
   int fixed_ = 0;  // the closed-loop length of rk4_step_fixed (16 or 18), or 0
-  StateVec x_[2];  // the current node and the previous one
+  StateVec x_[2];
+  // The current node and the previous one, in x_ (swapped by each step: no
+  // copy, and no index arithmetic per access).
+  StateVec* cur_ = &x_[0];
+  StateVec* prev_ = &x_[1];
   Rk4Workspace<StateVec> ws_;
 };
 
