@@ -31,6 +31,19 @@ inline bool all_within_fixed(const double* p, double lim) {
     bad = _mm_or_pd(bad, _mm_cmpnle_pd(_mm_and_pd(_mm_load_pd(p + i), abs_mask), l));
   return _mm_movemask_pd(bad) == 0;
 }
+// x - x is +0 for finite x and NaN for NaN and inf; or-ing the +0s and NaNs of
+// all entries gives a NaN (nonzero mantissa, all-ones exponent) exactly when
+// one entry is not finite: 3 instructions per packet (load, subtract, or).
+template <int N>
+inline bool all_finite_fixed(const double* p) {
+  static_assert(N % 2 == 0, "whole SSE2 packets only");
+  __m128d bad = _mm_setzero_pd();
+  for (int i = 0; i < N; i += 2) {
+    const __m128d v = _mm_load_pd(p + i);
+    bad = _mm_or_pd(bad, _mm_sub_pd(v, v));
+  }
+  return _mm_movemask_pd(_mm_cmpunord_pd(bad, bad)) == 0;
+}
 }  // namespace detail
 #endif
 
@@ -57,7 +70,14 @@ inline bool all_within(const StateVec& x, double lim) {
   return ok;
 }
 
-// Finite is |x| <= DBL_MAX (false for NaN and inf), the same check.
-inline bool all_finite(const StateVec& x) { return all_within(x, std::numeric_limits<double>::max()); }
+// Finite is |x| <= DBL_MAX (false for NaN and inf), the same check, except
+// for the closed loop's lengths.
+inline bool all_finite(const StateVec& x) {
+#if defined(__SSE2__)
+  if (x.size() == 18) return detail::all_finite_fixed<18>(x.data());
+  if (x.size() == 16) return detail::all_finite_fixed<16>(x.data());
+#endif
+  return all_within(x, std::numeric_limits<double>::max());
+}
 
 }  // namespace usv
