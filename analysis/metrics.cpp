@@ -60,7 +60,6 @@ void MetricsAccumulator::on_step(const StepInfo& s) {
       ise_steady_ += 0.5 * (s.t - ta) * (e2a + g[kIse]);
       steady_duration_ += s.t - ta;
     }
-    duration_ = s.t - t0_;
   }
   peak_tau_u_ = std::max(peak_tau_u_, std::fabs(s.tau[0]));
   peak_tau_r_ = std::max(peak_tau_r_, std::fabs(s.tau[2]));
@@ -89,7 +88,7 @@ void MetricsAccumulator::on_step(const StepInfo& s) {
 RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
   RunMetrics r;
   using M = Metric;
-  const double T = duration_;
+  const double T = have_prev_ ? t_prev_ - t0_ : 0.0;  // the latest node's t - the first's
   r.diverged = st.diverged;
   r.diverged_time = st.diverged ? st.diverged_time : std::nan("");
   r[M::t_end] = st.t_end;

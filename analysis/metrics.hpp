@@ -41,7 +41,7 @@ class MetricsAccumulator final : public SampleSink {
 
   double band_, steady_start_, vband2_;  // vband2_: velocity_band^2
   bool have_prev_ = false;
-  double t0_ = 0, t_prev_ = 0, duration_ = 0, final_ep_ = 0;
+  double t0_ = 0, t_prev_ = 0, final_ep_ = 0;  // the duration is t_prev_ - t0_
   alignas(16) Integrands integral_{};
   alignas(16) Integrands g_prev_{};
   double tau_prev_u_ = 0, tau_prev_r_ = 0;
