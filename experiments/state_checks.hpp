@@ -31,17 +31,15 @@ inline bool all_within_fixed(const double* p, double lim) {
     bad = _mm_or_pd(bad, _mm_cmpnle_pd(_mm_and_pd(_mm_load_pd(p + i), abs_mask), l));
   return _mm_movemask_pd(bad) == 0;
 }
-// x - x is +0 for finite x and NaN for NaN and inf; or-ing the +0s and NaNs of
-// all entries gives a NaN (nonzero mantissa, all-ones exponent) exactly when
-// one entry is not finite: 3 instructions per packet (load, subtract, or).
+// 0 * x is +-0 for finite x and NaN for NaN and inf; or-ing the +-0s and NaNs
+// of all entries gives a NaN (all-ones exponent, nonzero mantissa) exactly when
+// one entry is not finite: 3 instructions per packet (zero, multiply by the
+// entries read from memory, or).
 template <int N>
 inline bool all_finite_fixed(const double* p) {
   static_assert(N % 2 == 0, "whole SSE2 packets only");
   __m128d bad = _mm_setzero_pd();
-  for (int i = 0; i < N; i += 2) {
-    const __m128d v = _mm_load_pd(p + i);
-    bad = _mm_or_pd(bad, _mm_sub_pd(v, v));
-  }
+  for (int i = 0; i < N; i += 2) bad = _mm_or_pd(bad, _mm_mul_pd(_mm_setzero_pd(), _mm_load_pd(p + i)));
   return _mm_movemask_pd(_mm_cmpunord_pd(bad, bad)) == 0;
 }
 }  // namespace detail
