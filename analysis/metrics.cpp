@@ -2,14 +2,17 @@
 
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace usv {
 
 namespace {
 double sq(double v) { return v * v; }
 }  // namespace
 
-// The integrands at one node, in the order of MetricsAccumulator::Integral
-// (inline: on_step is its only caller, once per node).
+// The integrands at one node, in the order of MetricsAccumulator::Integral.
 inline void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
   g[kIae] = s.ep;
   g[kIse] = s.ep * s.ep;
@@ -19,45 +22,86 @@ inline void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
   g[kEffortU] = sq(s.tau[0]);
   g[kEffortR] = sq(s.tau[2]);
   g[kSaturated] = s.saturated ? 1.0 : 0.0;
+  const int err[3] = {kDistErrU, kDistErrV, kDistErrR};
+  const int ext[3] = {kDistErrExtU, kDistErrExtV, kDistErrExtR};
+  const int lumped[3] = {kDistSqU, kDistSqV, kDistSqR};
   for (int i = 0; i < 3; ++i) {
-    g[kDistErr + i] = sq(s.tau_d_hat[i] - s.tau_d_lumped[i]);
-    g[kDistErrExt + i] = sq(s.tau_d_hat[i] - s.tau_d[i]);
-    g[kDistSq + i] = sq(s.tau_d_lumped[i]);
+    g[err[i]] = sq(s.tau_d_hat[i] - s.tau_d_lumped[i]);
+    g[ext[i]] = sq(s.tau_d_hat[i] - s.tau_d[i]);
+    g[lumped[i]] = sq(s.tau_d_lumped[i]);
   }
   for (int k = kIntegrals; k < kPadded; ++k) g[k] = 0.0;
 }
 
+#if defined(__SSE2__)
+// The same integrands, built as the 9 packets of the Integral order (the same
+// operations per entry, so bit for bit the scalar ones) and kept in registers:
+// no store and reload of a node array between building and integrating.
+inline void MetricsAccumulator::integrate(const StepInfo& s, double e2, double hh, bool first) {
+  static_assert(kPadded == 18 && kIae == 0 && kIse == 1 && kIaeUe == 2 && kEffortU == 4 && kDistErrU == 6 &&
+                    kDistErrExtU == 8 && kDistSqU == 10 && kDistErrR == 12 && kDistSqR == 14 && kItae == 16,
+                "the packets below follow the Integral order");
+  constexpr int kPackets = kPadded / 2;
+  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  const __m128d hat = _mm_loadu_pd(s.tau_d_hat.data());        // channels u, v
+  const __m128d lump = _mm_loadu_pd(s.tau_d_lumped.data());
+  const __m128d d_err = _mm_sub_pd(hat, lump);
+  const __m128d d_ext = _mm_sub_pd(hat, _mm_loadu_pd(s.tau_d.data()));
+  const __m128d tau = _mm_set_pd(s.tau[2], s.tau[0]);
+  const __m128d r_err = _mm_sub_pd(_mm_set1_pd(s.tau_d_hat[2]), _mm_set_pd(s.tau_d[2], s.tau_d_lumped[2]));
+  const __m128d g[kPackets] = {
+      _mm_set_pd(e2, s.ep),                                                        // kIae, kIse
+      _mm_and_pd(_mm_set_pd(s.ve, s.ue), abs_mask),                                // kIaeUe, kIaeVe
+      _mm_mul_pd(tau, tau),                                                        // kEffortU, kEffortR
+      _mm_mul_pd(d_err, d_err),                                                    // kDistErrU, kDistErrV
+      _mm_mul_pd(d_ext, d_ext),                                                    // kDistErrExtU, kDistErrExtV
+      _mm_mul_pd(lump, lump),                                                      // kDistSqU, kDistSqV
+      _mm_mul_pd(r_err, r_err),                                                    // kDistErrR, kDistErrExtR
+      _mm_set_pd(s.saturated ? 1.0 : 0.0, sq(s.tau_d_lumped[2])),                  // kDistSqR, kSaturated
+      _mm_set_pd(0.0, s.t * s.ep)};                                                // kItae, padding
+  if (!first) {
+    const __m128d h2 = _mm_set1_pd(hh);
+    for (int k = 0; k < kPackets; ++k) {
+      const __m128d sum = _mm_add_pd(_mm_load_pd(&g_prev_[2 * k]), g[k]);
+      _mm_store_pd(&integral_[2 * k], _mm_add_pd(_mm_load_pd(&integral_[2 * k]), _mm_mul_pd(h2, sum)));
+    }
+  }
+  for (int k = 0; k < kPackets; ++k) _mm_store_pd(&g_prev_[2 * k], g[k]);
+}
+#else
+inline void MetricsAccumulator::integrate(const StepInfo& s, double, double hh, bool first) {
+  Integrands g;
+  integrands(s, g);
+  if (!first)
+    for (int k = 0; k < kPadded; ++k) integral_[k] += hh * (g_prev_[k] + g[k]);
+  g_prev_ = g;
+}
+#endif
+
 void MetricsAccumulator::on_step(const StepInfo& s) {
   const double ep = s.ep;
-  alignas(16) Integrands g;
-  integrands(s, g);
+  const double e2 = ep * ep;
   if (!have_prev_) {
     t0_ = s.t;
     have_prev_ = true;
     peak_tau_u_ = std::fabs(s.tau[0]);
     peak_tau_r_ = std::fabs(s.tau[2]);
-    g_prev_ = g;
+    integrate(s, e2, 0.0, true);
   } else {
     const double h = s.t - t_prev_, hh = 0.5 * h;
     const double e2_prev = g_prev_[kIse];
-    // The trapezoid of every integral, and this node's integrands kept for the
-    // next one in the same pass.
-    for (int k = 0; k < kPadded; ++k) {
-      const double gk = g[k];
-      integral_[k] += hh * (g_prev_[k] + gk);
-      g_prev_[k] = gk;
-    }
-    chattering_u_ += std::fabs(s.tau[0] - tau_prev_u_);
+    integrate(s, e2, hh, false);
+  chattering_u_ += std::fabs(s.tau[0] - tau_prev_u_);
     chattering_r_ += std::fabs(s.tau[2] - tau_prev_r_);
     // The steady window [steady_start, end]: an interval straddling its start
     // contributes the part after it, with e_p^2 interpolated linearly there.
     if (s.t > steady_start_) {
       double ta = t_prev_, e2a = e2_prev;
       if (ta < steady_start_) {
-        e2a += (g[kIse] - e2a) * (steady_start_ - ta) / h;
+        e2a += (e2 - e2a) * (steady_start_ - ta) / h;
         ta = steady_start_;
       }
-      ise_steady_ += 0.5 * (s.t - ta) * (e2a + g[kIse]);
+      ise_steady_ += 0.5 * (s.t - ta) * (e2a + e2);
       steady_duration_ += s.t - ta;
     }
   }
@@ -111,10 +155,13 @@ RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
     const M err[3] = {M::dist_rms_error_u, M::dist_rms_error_v, M::dist_rms_error_r};
     const M ext[3] = {M::dist_rms_error_ext_u, M::dist_rms_error_ext_v, M::dist_rms_error_ext_r};
     const M rms[3] = {M::dist_rms_u, M::dist_rms_v, M::dist_rms_r};
+    const int i_err[3] = {kDistErrU, kDistErrV, kDistErrR};
+    const int i_ext[3] = {kDistErrExtU, kDistErrExtV, kDistErrExtR};
+    const int i_rms[3] = {kDistSqU, kDistSqV, kDistSqR};
     for (int i = 0; i < 3; ++i) {
-      r[err[i]] = std::sqrt(I[kDistErr + i] / T);
-      r[ext[i]] = std::sqrt(I[kDistErrExt + i] / T);
-      r[rms[i]] = std::sqrt(I[kDistSq + i] / T);
+      r[err[i]] = std::sqrt(I[i_err[i]] / T);
+      r[ext[i]] = std::sqrt(I[i_ext[i]] / T);
+      r[rms[i]] = std::sqrt(I[i_rms[i]] / T);
     }
   }
   // Null when the run ended (diverged) before the steady window began.

@@ -24,13 +24,20 @@ class MetricsAccumulator final : public SampleSink {
 
  private:
   // Trapezoidal integrals over the nodes: the integrand values at the previous
-  // node are kept, so each node computes its integrands once.
+  // node are kept, so each node computes its integrands once. Ordered in
+  // pairs, the SSE2 packets on_step builds: each pair comes from adjacent
+  // StepInfo fields or one shared operand (analysis/metrics.cpp).
   enum Integral : int {
-    kIae, kIse, kItae, kIaeUe, kIaeVe, kEffortU, kEffortR, kSaturated,
-    kDistErr,                 // 3: (tau_d^ - tau_d,lumped)^2 per channel
-    kDistErrExt = kDistErr + 3,  // 3: (tau_d^ - tau_d)^2
-    kDistSq = kDistErrExt + 3,   // 3: tau_d,lumped^2
-    kIntegrals = kDistSq + 3
+    kIae, kIse,                       // e_p, e_p^2
+    kIaeUe, kIaeVe,                   // |u_e|, |v_e|
+    kEffortU, kEffortR,               // tau_u^2, tau_r^2
+    kDistErrU, kDistErrV,             // (tau_d^ - tau_d,lumped)^2, channels u, v
+    kDistErrExtU, kDistErrExtV,       // (tau_d^ - tau_d)^2, channels u, v
+    kDistSqU, kDistSqV,               // tau_d,lumped^2, channels u, v
+    kDistErrR, kDistErrExtR,          // the same two errors, channel r
+    kDistSqR, kSaturated,             // tau_d,lumped,r^2, the saturation indicator
+    kItae,                            // t e_p
+    kIntegrals
   };
   // Padded to whole SSE2 packets (2 doubles) and 16-byte aligned, so that the
   // trapezoid update is packet by packet with no scalar tail; the padding
@@ -38,6 +45,9 @@ class MetricsAccumulator final : public SampleSink {
   static constexpr int kPadded = (kIntegrals + 1) / 2 * 2;
   using Integrands = std::array<double, kPadded>;
   static void integrands(const StepInfo& s, Integrands& g);
+  // integral_ += hh (g_prev_ + g) (unless `first`), then g_prev_ = g, for this
+  // node's integrands g; e2 = e_p^2.
+  void integrate(const StepInfo& s, double e2, double hh, bool first);
 
   double band_, steady_start_, vband2_;  // vband2_: velocity_band^2
   bool have_prev_ = false;
