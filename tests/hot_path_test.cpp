@@ -23,7 +23,8 @@
 //  - ClosedLoop::derivative's fused RK-stage path (nothing recorded) equals the
 //    recorded node path, control() then plant_derivative(), bit for bit.
 //  - rk4_step_to's fixed-size updates (lengths 16 and 18) equal the dynamic-size
-//    step bit for bit; SinusoidsDisturbance's term-by-term fallback (beyond its
+//    step bit for bit, and so do Rk4Stepper's steps (virtual or on the final
+//    system type) over a grid; SinusoidsDisturbance's term-by-term fallback (beyond its
 //    flat arrays) equals the channel sums.
 //  - experiments/state_checks.hpp: the SSE2 run-loop checks equal the scalar
 //    predicates (|x_i| <= lim for all i; allFinite) on NaN, inf, bounds, every
@@ -455,6 +456,43 @@ TEST(HotPathRk4, FixedSizeUpdatesEqualTheDynamicSizeStepBitForBit) {
       StateVec y = x;  // in place (out is x itself)
       rk4_step(test_rhs, t, h, y, k1, w1);
       for (int i = 0; i < n; ++i) ASSERT_TRUE(same_bits(y[i], plain[i])) << "n=" << n << " in place, entry " << i;
+    }
+  }
+}
+
+// test_rhs as an OdeSystem, final (as the run loop's ContinuousModel is).
+class TestSystem final : public OdeSystem {
+ public:
+  void derivative(double t, const StateVec& x, StateVec& dx) const override { test_rhs(t, x, dx); }
+};
+
+TEST(HotPathRk4, StepperOnTheFinalSystemTypeEqualsDynamicSizeStepsOnItsGridBitForBit) {
+  // Rk4Stepper's own fixed-length dispatch, through step() (virtual calls) and
+  // step_on() (the system's final type), against rk4_step_dynamic from node to
+  // node of the grid t_n = n dt.
+  std::mt19937_64 g(9);
+  std::uniform_real_distribution<double> u(-3, 3);
+  const TestSystem sys;
+  for (int n : {16, 17, 18}) {
+    for (bool direct : {false, true}) {
+      IntegratorSettings set;
+      set.dt = 1e-3;
+      set.t_final = 0.1;
+      Rk4Stepper stepper(set);
+      StateVec x(n);
+      for (int i = 0; i < n; ++i) x[i] = u(g);
+      stepper.initialise(sys, 0.0, x);
+      StateVec f(n), y = x, next(n);
+      Rk4Workspace<StateVec> w(n);
+      for (long k = 0; !stepper.finished(); ++k) {
+        sys.derivative(stepper.t(), stepper.x(), f);
+        const StepResult r = direct ? stepper.step_on(sys, f) : stepper.step(f);
+        detail::rk4_step_dynamic(test_rhs, k * set.dt, set.dt, (k + 1) * set.dt, y, f, w, next);
+        y = next;
+        ASSERT_TRUE(same_bits(r.t1, (k + 1) * set.dt)) << "n=" << n << " step " << k;
+        for (int i = 0; i < n; ++i)
+          ASSERT_TRUE(same_bits(stepper.x()[i], y[i])) << "n=" << n << " step " << k << " entry " << i;
+      }
     }
   }
 }
