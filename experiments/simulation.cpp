@@ -161,10 +161,17 @@ class OutputSchedule {
 
 // One step of the stepper from the node derivative f. RK4 on the continuous
 // loop is handed the model with its final type (it is the system the stepper
-// was initialised on), so that the stage derivatives are direct calls.
+// was initialised on), so that the stage derivatives are direct calls; its
+// steps always succeed, so its result is a StepResult without the string.
 StepResult step_of(Stepper& stepper, const LoopModel&, const StateVec& f) { return stepper.step(f); }
-StepResult step_of(Rk4Stepper& stepper, const ContinuousModel& model, const StateVec& f) {
-  return stepper.step_on(model, f);
+struct Rk4StepResult {
+  static constexpr bool ok = true;
+  double t0, t1;
+  static constexpr const char* error = "";
+};
+Rk4StepResult step_of(Rk4Stepper& stepper, const ContinuousModel& model, const StateVec& f) {
+  const Rk4Stepper::Interval i = stepper.step_on(model, f);
+  return Rk4StepResult{i.t0, i.t1};
 }
 
 IntegratorSettings integrator_settings(const SimulationParams& sp) {
@@ -243,7 +250,7 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
     if (!visit_node(0.0, x0)) return;
     while (!stp.finished()) {
       const bool guarded = info.b_guarded;  // the control evaluation at this step's start
-      const StepResult r = step_of(stp, mdl, f);
+      const auto r = step_of(stp, mdl, f);
       if (!r.ok) {
         mark_diverged(st, r.t0, r.error);
         break;

@@ -127,12 +127,20 @@ class Rk4Stepper final : public Stepper {
     ws_.resize(static_cast<int>(x0.size()));
     fixed_ = x0.size() == 18 || x0.size() == 16 ? static_cast<int>(x0.size()) : 0;
   }
-  StepResult step(const StateVec& f0) override { return step_on(*f_, f0); }
+  StepResult step(const StateVec& f0) override {
+    const Interval i = step_on(*f_, f0);
+    return StepResult{true, i.t0, i.t1, {}};
+  }
+  // The interval [t0, t1] of a step (an RK4 step always succeeds).
+  struct Interval {
+    double t0, t1;
+  };
   // step() with the system given to initialise() passed in with its static
   // type: for a final class its derivative calls are direct, not virtual
-  // (experiments/simulation.cpp, RK4 on the continuous loop).
+  // (experiments/simulation.cpp, RK4 on the continuous loop), and no
+  // StepResult (with its error string) is built.
   template <class System>
-  StepResult step_on(const System& f, const StateVec& f0) {
+  Interval step_on(const System& f, const StateVec& f0) {
     const double t = time(n_), t1 = time(n_ + 1);
     auto rhs = [&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); };
     // Into the other buffer: the step's start stays available without a copy.
@@ -148,7 +156,7 @@ class Rk4Stepper final : public Stepper {
       rk4_step_to(rhs, t, dt_, t1, x, f0, ws_, out);
     std::swap(cur_, prev_);
     ++n_;
-    return StepResult{true, t, t1, {}};  // t1 = time(n_)
+    return Interval{t, t1};  // t1 = time(n_)
   }
   double t() const override { return time(n_); }
   const StateVec& x() const override { return *cur_; }

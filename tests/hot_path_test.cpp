@@ -486,10 +486,10 @@ TEST(HotPathRk4, StepperOnTheFinalSystemTypeEqualsDynamicSizeStepsOnItsGridBitFo
       Rk4Workspace<StateVec> w(n);
       for (long k = 0; !stepper.finished(); ++k) {
         sys.derivative(stepper.t(), stepper.x(), f);
-        const StepResult r = direct ? stepper.step_on(sys, f) : stepper.step(f);
+        const double t1 = direct ? stepper.step_on(sys, f).t1 : stepper.step(f).t1;
         detail::rk4_step_dynamic(test_rhs, k * set.dt, set.dt, (k + 1) * set.dt, y, f, w, next);
         y = next;
-        ASSERT_TRUE(same_bits(r.t1, (k + 1) * set.dt)) << "n=" << n << " step " << k;
+        ASSERT_TRUE(same_bits(t1, (k + 1) * set.dt)) << "n=" << n << " step " << k;
         for (int i = 0; i < n; ++i)
           ASSERT_TRUE(same_bits(stepper.x()[i], y[i])) << "n=" << n << " step " << k << " entry " << i;
       }
