@@ -12,6 +12,7 @@
 #include "experiments/closed_loop.hpp"
 #include "experiments/state_checks.hpp"
 #include "integrators/integrator.hpp"
+#include "integrators/rk4.hpp"
 #include "integrators/sampled_data.hpp"
 
 namespace usv {
@@ -20,15 +21,25 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// NaN/Inf or a state beyond the sane bound. Returns the offending index or -1.
-int divergence_index(const StateVec& x, double bound) {
-  // Fast path, once per step: |x_i| <= min(bound, DBL_MAX) is false exactly for
-  // NaN, inf and beyond-bound entries.
-  if (all_within(x, std::min(bound, std::numeric_limits<double>::max()))) return -1;
+// The first entry of x that is NaN, inf or beyond the sane bound; -1 if none.
+int first_divergent(const StateVec& x, double bound) {
   for (int i = 0; i < x.size(); ++i)
     if (!std::isfinite(x[i]) || std::fabs(x[i]) > bound) return i;
   return -1;
 }
+
+// NaN/Inf or a state beyond the sane bound. Returns the offending index or -1.
+// Fast path, once per step: |x_i| <= lim = min(bound, DBL_MAX) (computed once
+// per run) is false exactly for NaN, inf and beyond-bound entries.
+class DivergenceCheck {
+ public:
+  explicit DivergenceCheck(double bound)
+      : bound_(bound), lim_(std::min(bound, std::numeric_limits<double>::max())) {}
+  int index(const StateVec& x) const { return all_within(x, lim_) ? -1 : first_divergent(x, bound_); }
+
+ private:
+  double bound_, lim_;
+};
 
 std::string divergence_reason(const StateVec& x, int i) {
   static const char* names[6] = {"x", "y", "psi", "u", "v", "r"};
@@ -148,6 +159,21 @@ class OutputSchedule {
   bool last_ = false, pending_ = true;
 };
 
+// One step of the stepper from the node derivative f. RK4 on the continuous
+// loop is handed the model with its final type (it is the system the stepper
+// was initialised on), so that the stage derivatives are direct calls; its
+// steps always succeed, so its result is a StepResult without the string.
+StepResult step_of(Stepper& stepper, const LoopModel&, const StateVec& f) { return stepper.step(f); }
+struct Rk4StepResult {
+  static constexpr bool ok = true;
+  double t0, t1;
+  static constexpr const char* error = "";
+};
+Rk4StepResult step_of(Rk4Stepper& stepper, const ContinuousModel& model, const StateVec& f) {
+  const Rk4Stepper::Interval i = stepper.step_on(model, f);
+  return Rk4StepResult{i.t0, i.t1};
+}
+
 IntegratorSettings integrator_settings(const SimulationParams& sp) {
   IntegratorSettings s;
   s.t_final = sp.t_final;
@@ -171,8 +197,9 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
     if (progress) progress(st.t_end, sp.t_final);
     return st;
   };
+  const DivergenceCheck divergence(sp.divergence_bound);
   const StateVec x0 = loop.initial_state();
-  if (int i = divergence_index(x0, sp.divergence_bound); i >= 0) {
+  if (int i = divergence.index(x0); i >= 0) {
     mark_diverged(st, 0.0, "initial " + divergence_reason(x0, i));
     return finish();
   }
@@ -200,52 +227,63 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
     ++st.samples;
     out.advance();
   };
-  // The node evaluation, its checks, its output sample and its record: one place.
-  auto visit_node = [&](double t, const StateVec& x) {
-    const bool record = out.pending() && out.time() == t;
-    model->node(t, x, f, info, record ? &smp : nullptr, stepper->finished());
-    if (!info.command_finite || !all_finite(f)) {
-      mark_diverged(st, t, "control input or state derivative is not finite");
-      return false;
-    }
-    st.t_end = t;
-    if (record) emit(smp);
-    sink.on_step(info);
-    return true;
-  };
+  const bool report_progress = static_cast<bool>(progress);
+  // The loop over the nodes, for a stepper and a model of static types S and M:
+  // with the final classes of the common case (RK4 on the continuous loop, see
+  // below) their calls are direct and inlined instead of virtual.
+  auto run_steps = [&](auto& stp, auto& mdl) {
+    // The node evaluation, its checks, its output sample and its record: one place.
+    auto visit_node = [&](double t, const StateVec& x) {
+      const bool record = out.pending() && out.time() == t;
+      mdl.node(t, x, f, info, record ? &smp : nullptr, stp.finished());
+      if (!info.command_finite || !all_finite(f)) {
+        mark_diverged(st, t, "control input or state derivative is not finite");
+        return false;
+      }
+      st.t_end = t;
+      if (record) emit(smp);
+      sink.on_step(info);
+      return true;
+    };
 
-  double next_progress = 0.0;
-  if (visit_node(0.0, x0)) {
-    while (!stepper->finished()) {
+    double next_progress = 0.0;
+    if (!visit_node(0.0, x0)) return;
+    while (!stp.finished()) {
       const bool guarded = info.b_guarded;  // the control evaluation at this step's start
-      const StepResult r = stepper->step(f);
+      const auto r = step_of(stp, mdl, f);
       if (!r.ok) {
         mark_diverged(st, r.t0, r.error);
         break;
       }
       ++st.steps;
       if (guarded) ++st.b_guarded_steps;
-      const StateVec& x = stepper->x();
-      if (int i = divergence_index(x, sp.divergence_bound); i >= 0) {
+      const StateVec& x = stp.x();
+      if (int i = divergence.index(x); i >= 0) {
         mark_diverged(st, r.t1, divergence_reason(x, i));
         break;
       }
       while (out.pending() && out.time() < r.t1) {
-        const double t_out = stepper->dense_output(out.time(), xo);
-        model->output(t_out, xo, smp);
+        const double t_out = stp.dense_output(out.time(), xo);
+        mdl.output(t_out, xo, smp);
         emit(smp);
       }
       if (!visit_node(r.t1, x)) break;
       // SIGINT/SIGTERM: stop at the next step (a relaxed atomic load every 256 steps).
       if ((st.steps & 255) == 0) throw_if_interrupted();
-      if (progress && r.t1 >= next_progress) {
+      if (report_progress && r.t1 >= next_progress) {
         const auto t0 = Clock::now();
         progress(r.t1, sp.t_final);
         excluded += Clock::now() - t0;
         next_progress = r.t1 + sp.t_final / 100;
       }
     }
-  }
+  };
+  auto* rk4 = dynamic_cast<Rk4Stepper*>(stepper.get());
+  auto* continuous = dynamic_cast<ContinuousModel*>(model.get());
+  if (rk4 && continuous)
+    run_steps(*rk4, *continuous);
+  else
+    run_steps(*stepper, *model);
   st.rejected_steps = stepper->rejected_steps();
   return finish();
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 #include "core/types.hpp"
 #include "integrators/integrator.hpp"
@@ -39,17 +40,25 @@ void rk4_step_dynamic(F&& f, double t, double h, double t_end, const Vec& x, con
   out = x + (h / 6.0) * (k1 + 2.0 * w.k2 + 2.0 * w.k3 + w.k4);
 }
 
+// A StateVec's entries start at its own address, which Eigen aligns to 16
+// bytes (its storage is a fixed-capacity array of 48 doubles), so fixed-size
+// views of it may be declared aligned.
+static_assert(alignof(StateVec) >= 16, "StateVec storage is not 16-byte aligned");
+
 // The same step for a StateVec of length N, the vector updates on fixed-size
 // views: the same expressions, element by element in the same operation order
 // (bit-identical, tests/hot_path_test.cpp), without the run-time length checks
 // and loop counters of the dynamic-size form (the closed loop's 16 and 18
-// entries are 8 and 9 SSE2 packets).
+// entries are 8 and 9 SSE2 packets). The views are declared 16-byte aligned
+// (see above): SSE2 arithmetic then reads an operand straight from memory
+// instead of an unaligned load first, 3 instructions fewer per packet of the
+// final update and 1 fewer per packet of each stage update.
 template <int N, class F>
 void rk4_step_fixed(F&& f, double t, double h, double t_end, const StateVec& x, const StateVec& k1,
                     Rk4Workspace<StateVec>& w, StateVec& out) {
   using V = Eigen::Matrix<double, N, 1>;
-  using In = Eigen::Map<const V>;
-  using Out = Eigen::Map<V>;
+  using In = Eigen::Map<const V, Eigen::Aligned16>;
+  using Out = Eigen::Map<V, Eigen::Aligned16>;
   const double h2 = 0.5 * h;
   const double tm = t + h2;
   const In xs(x.data());
@@ -104,32 +113,58 @@ void rk4_step(F&& f, double t, double h, Vec& x, const Vec& k1, Rk4Workspace<Vec
 class Rk4Stepper final : public Stepper {
  public:
   explicit Rk4Stepper(const IntegratorSettings& s) : dt_(s.dt), n_end_(std::lround(s.t_final / s.dt)) {}
+  // cur_ and prev_ point into this object's own buffers.
+  Rk4Stepper(const Rk4Stepper&) = delete;
+  Rk4Stepper& operator=(const Rk4Stepper&) = delete;
   void initialise(const OdeSystem& f, double t0, const StateVec& x0) override {
     f_ = &f;
     t0_ = t0;
     n_ = 0;
-    cur_ = 0;
+    cur_ = &x_[0];
+    prev_ = &x_[1];
     x_[0] = x0;
     x_[1] = x0;
     ws_.resize(static_cast<int>(x0.size()));
+    fixed_ = x0.size() == 18 || x0.size() == 16 ? static_cast<int>(x0.size()) : 0;
   }
   StepResult step(const StateVec& f0) override {
-    const double t = time(n_);
-    const OdeSystem& f = *f_;
+    const Interval i = step_on(*f_, f0);
+    return StepResult{true, i.t0, i.t1, {}};
+  }
+  // The interval [t0, t1] of a step (an RK4 step always succeeds).
+  struct Interval {
+    double t0, t1;
+  };
+  // step() with the system given to initialise() passed in with its static
+  // type: for a final class its derivative calls are direct, not virtual
+  // (experiments/simulation.cpp, RK4 on the continuous loop), and no
+  // StepResult (with its error string) is built.
+  template <class System>
+  Interval step_on(const System& f, const StateVec& f0) {
+    const double t = time(n_), t1 = time(n_ + 1);
+    auto rhs = [&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); };
     // Into the other buffer: the step's start stays available without a copy.
-    rk4_step_to([&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); }, t, dt_, time(n_ + 1),
-                x_[cur_], f0, ws_, x_[1 - cur_]);
-    cur_ = 1 - cur_;
+    // The state buffers and the workspace have the length fixed_ since
+    // initialise(), so only f0's length is checked here.
+    const StateVec& x = *cur_;
+    StateVec& out = *prev_;
+    if (fixed_ == 18 && f0.size() == 18)
+      detail::rk4_step_fixed<18>(rhs, t, dt_, t1, x, f0, ws_, out);
+    else if (fixed_ == 16 && f0.size() == 16)
+      detail::rk4_step_fixed<16>(rhs, t, dt_, t1, x, f0, ws_, out);
+    else
+      rk4_step_to(rhs, t, dt_, t1, x, f0, ws_, out);
+    std::swap(cur_, prev_);
     ++n_;
-    return StepResult{true, t, time(n_), {}};
+    return Interval{t, t1};  // t1 = time(n_)
   }
   double t() const override { return time(n_); }
-  const StateVec& x() const override { return x_[cur_]; }
+  const StateVec& x() const override { return *cur_; }
   bool finished() const override { return n_ >= n_end_; }
   double grid() const override { return dt_; }
   double dense_output(double t, StateVec& x) const override {
     const bool at_start = n_ > 0 && std::fabs(t - time(n_ - 1)) < std::fabs(t - time(n_));
-    x = x_[at_start ? 1 - cur_ : cur_];
+    x = at_start ? *prev_ : *cur_;
     return at_start ? time(n_ - 1) : time(n_);
   }
 
@@ -140,8 +175,12 @@ class Rk4Stepper final : public Stepper {
   const OdeSystem* f_ = nullptr;
   double t0_ = 0;
   long n_ = 0;
-  int cur_ = 0;
-  StateVec x_[2];  // the current node and the previous one
+  int fixed_ = 0;  // the closed-loop length of rk4_step_fixed (16 or 18), or 0
+  StateVec x_[2];
+  // The current node and the previous one, in x_ (swapped by each step: no
+  // copy, and no index arithmetic per access).
+  StateVec* cur_ = &x_[0];
+  StateVec* prev_ = &x_[1];
   Rk4Workspace<StateVec> ws_;
 };
 
