@@ -65,8 +65,9 @@ void BinnNtsm::init_state(const VesselState& x0, const RefPoint& ref0, double* x
   }
 }
 
-Vec3 BinnNtsm::compute(double, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& dh,
-                       const double* xc, double* xc_dot, ControlDiagnostics& diag) const {
+template <bool WithDiagnostics>
+Vec3 BinnNtsm::law(const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& dh, const double* xc,
+                   double* xc_dot, ControlDiagnostics* diag) const {
   const double m11 = model_.m11, m22 = model_.m22;
   const double d11 = model_.d11;
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
@@ -117,12 +118,18 @@ Vec3 BinnNtsm::compute(double, const VesselState& x, const RefPoint& ref, const 
   xc_dot[0] = ue;
   xc_dot[1] = Xu_dot;
   xc_dot[2] = Xv_dot;
-  fill_diagnostics(diag, w, ue, ve, s1, s2, y.guarded);
-  diag.extra[0] = X1;
-  diag.extra[1] = X2;
-  diag.extra[2] = y.b_raw;
+  if constexpr (WithDiagnostics) {
+    fill_diagnostics(*diag, w, ue, ve, s1, s2, y.guarded);
+    diag->extra[0] = X1;
+    diag->extra[1] = X2;
+    diag->extra[2] = y.b_raw;
+  }
   return {tau_u, 0.0, tau_r};
 }
+template Vec3 BinnNtsm::law<true>(const VesselState&, const RefPoint&, const DisturbanceEstimate&, const double*,
+                                  double*, ControlDiagnostics*) const;
+template Vec3 BinnNtsm::law<false>(const VesselState&, const RefPoint&, const DisturbanceEstimate&, const double*,
+                                   double*, ControlDiagnostics*) const;
 
 json BinnNtsm::to_json() const {
   json j = write_params(p_);

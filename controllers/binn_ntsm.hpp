@@ -52,8 +52,14 @@ class BinnNtsm final : public Controller {
   BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::string type = "binn_ntsm");
   int state_size() const override { return 3; }  // [integral of ue, Xu or Fu, Xv or Fv]
   void init_state(const VesselState& x0, const RefPoint& ref0, double* xc) const override;
-  Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
-               const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
+  Vec3 compute(double, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
+               const double* xc, double* xc_dot, ControlDiagnostics& diag) const override {
+    return law<true>(x, ref, d_hat, xc, xc_dot, &diag);
+  }
+  Vec3 compute_stage(double, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
+                     const double* xc, double* xc_dot) const override {
+    return law<false>(x, ref, d_hat, xc, xc_dot, nullptr);
+  }
   json to_json() const override;
   const VirtualLawGains& virtual_law_gains() const override { return law_; }
   std::vector<std::string> guidance_overrides() const override { return p_.guidance.keys(); }
@@ -63,6 +69,11 @@ class BinnNtsm final : public Controller {
   DerivativeMode mode() const { return mode_; }
 
  private:
+  // The control law (eq. 27-43), writing the diagnostics when WithDiagnostics.
+  template <bool WithDiagnostics>
+  Vec3 law(const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& dh, const double* xc,
+           double* xc_dot, ControlDiagnostics* diag) const;
+
   BinnNtsmParams p_;
   VesselParams model_;
   std::string type_;

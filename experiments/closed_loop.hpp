@@ -67,10 +67,11 @@ class ClosedLoop {
   const Scenario& scenario() const { return s_; }
 
  private:
-  // Where a stage's controller writes the diagnostics nobody reads: one
-  // scratch record per thread instead of a fresh one, whose default
-  // initialisation (15 stores, not removable across the virtual call) every
-  // stage would pay for.
+  // Where control() without a record has the controller write the
+  // diagnostics it reads only three fields of: one scratch record per thread
+  // instead of a fresh one, whose default initialisation (15 stores, not
+  // removable across the virtual call) every node would pay for. (A stage
+  // calls Controller::compute_stage, which need not write them at all.)
   static ControlDiagnostics& stage_diagnostics() {
     static thread_local ControlDiagnostics scratch;
     return scratch;
@@ -89,8 +90,7 @@ class ClosedLoop {
     double* xo_dot = out + 6 + nc_;
     DisturbanceEstimate est;
     s_.observer->evaluate(in.t, vs, xo, est, xo_dot);
-    const Vec3 tau =
-        vessel_.apply_limits(s_.controller->compute(in.t, vs, in.ref, est, x.data() + 6, out + 6, stage_diagnostics()));
+    const Vec3 tau = vessel_.apply_limits(s_.controller->compute_stage(in.t, vs, in.ref, est, x.data() + 6, out + 6));
     s_.observer->add_input(vs, tau, xo, xo_dot);
     Vec3 eta_dot, nu_dot;
     vessel_.derivative(vs, tau, in.tau_d, eta_dot, nu_dot);

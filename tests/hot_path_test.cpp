@@ -39,6 +39,7 @@
 #include <random>
 #include <vector>
 
+#include "controllers/controller.hpp"
 #include "controllers/virtual_control.hpp"
 #include "core/math.hpp"
 #include "core/power.hpp"
@@ -406,9 +407,25 @@ TEST(HotPathClosedLoop, CachedInputsAndMemoisedHeadingGiveThePlainDerivativeBitF
   }
 }
 
+// Every registered controller (binn_ntsm in its three derivative modes):
+// the stage path calls Controller::compute_stage, the node paths compute().
 TEST(HotPathClosedLoop, FusedStageDerivativeEqualsTheRecordedNodePathBitForBit) {
+  std::vector<std::pair<std::string, json>> cases;
   for (const char* name : {"paper_straight", "paper_circle"}) {
-    json j = paper_scenario_json(name);
+    for (const char* mode : {"binn", "exact", "filtered"}) {
+      json j = paper_scenario_json(name);
+      j["controller"]["derivatives"] = mode;
+      cases.emplace_back(std::string(name) + "/binn_ntsm." + mode, j);
+    }
+    for (const auto& [type, doc] : controller_registry().list()) {
+      if (type == "binn_ntsm") continue;
+      json j = paper_scenario_json(name);
+      j["controller"] = json{{"type", type}};
+      cases.emplace_back(std::string(name) + "/" + type, j);
+    }
+  }
+  ASSERT_GE(cases.size(), 10u);
+  for (auto& [name, j] : cases) {
     j["simulation"]["t_final"] = 10.0;
     const BenchLoop bl(j);
     const ClosedLoop& loop = *bl.loop;
