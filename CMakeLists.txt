@@ -36,6 +36,10 @@ endif()
 find_package(Python3 COMPONENTS Interpreter)
 
 set(USV_WARNINGS -Wall -Wextra -Wpedantic)
+# The math functions need not set errno (no code reads errno after them): sqrt
+# is then the one instruction, without the compare and branch to the library
+# call that would set EDOM for a negative argument. The values are unchanged.
+add_compile_options(-fno-math-errno)
 if(USVBENCH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "USVBENCH_FUZZ=ON needs clang: configure with CXX=clang++-14 (apt-get install -y clang-14 "

@@ -66,6 +66,7 @@ void BinnNtsm::init_state(const VesselState& x0, const RefPoint& ref0, double* x
 }
 
 template <bool WithDiagnostics>
+[[gnu::always_inline]] inline
 Vec3 BinnNtsm::law(const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& dh, const double* xc,
                    double* xc_dot, ControlDiagnostics* diag) const {
   const double m11 = model_.m11, m22 = model_.m22;
@@ -126,10 +127,16 @@ Vec3 BinnNtsm::law(const VesselState& x, const RefPoint& ref, const DisturbanceE
   }
   return {tau_u, 0.0, tau_r};
 }
-template Vec3 BinnNtsm::law<true>(const VesselState&, const RefPoint&, const DisturbanceEstimate&, const double*,
-                                  double*, ControlDiagnostics*) const;
-template Vec3 BinnNtsm::law<false>(const VesselState&, const RefPoint&, const DisturbanceEstimate&, const double*,
-                                   double*, ControlDiagnostics*) const;
+
+// Each instance has one caller, into which it is inlined.
+Vec3 BinnNtsm::compute(double, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
+                       const double* xc, double* xc_dot, ControlDiagnostics& diag) const {
+  return law<true>(x, ref, d_hat, xc, xc_dot, &diag);
+}
+Vec3 BinnNtsm::compute_stage(double, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
+                             const double* xc, double* xc_dot) const {
+  return law<false>(x, ref, d_hat, xc, xc_dot, nullptr);
+}
 
 json BinnNtsm::to_json() const {
   json j = write_params(p_);

@@ -52,14 +52,10 @@ class BinnNtsm final : public Controller {
   BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::string type = "binn_ntsm");
   int state_size() const override { return 3; }  // [integral of ue, Xu or Fu, Xv or Fv]
   void init_state(const VesselState& x0, const RefPoint& ref0, double* xc) const override;
-  Vec3 compute(double, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
-               const double* xc, double* xc_dot, ControlDiagnostics& diag) const override {
-    return law<true>(x, ref, d_hat, xc, xc_dot, &diag);
-  }
-  Vec3 compute_stage(double, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
-                     const double* xc, double* xc_dot) const override {
-    return law<false>(x, ref, d_hat, xc, xc_dot, nullptr);
-  }
+  Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
+               const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
+  Vec3 compute_stage(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
+                     const double* xc, double* xc_dot) const override;
   json to_json() const override;
   const VirtualLawGains& virtual_law_gains() const override { return law_; }
   std::vector<std::string> guidance_overrides() const override { return p_.guidance.keys(); }

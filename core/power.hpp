@@ -23,9 +23,8 @@ namespace usv {
 // subnormals, inf, NaN: not on the hot path). glibc's cbrt costs ~130
 // instructions with its frexp/ldexp calls; this is the classic fdlibm/FreeBSD
 // scheme (~40, no calls): a 5-bit guess from the exponent bits, a polynomial
-// to 23 bits, a rounding to 23 bits, and one Newton step to 53 bits with an
-// error below 0.667 ulp (tests/power_test.cpp checks it against std::cbrt and
-// long double powl).
+// to 23 bits, a rounding to 23 bits, and one Halley step to 53 bits
+// (tests/hot_path_test.cpp checks it against long double cbrtl and std::cbrt).
 inline double cbrt_positive(double x) {
   std::uint64_t bits;
   std::memcpy(&bits, &x, sizeof bits);
@@ -44,11 +43,32 @@ inline double cbrt_positive(double x) {
   std::memcpy(&tb, &t, sizeof tb);
   tb = (tb + 0x80000000u) & 0xffffffffc0000000ull;
   std::memcpy(&t, &tb, sizeof t);
+  // One Halley step, t + t (x - t^3) / (2 t^3 + x), fdlibm's step written
+  // with one division instead of two (fourth hot-path round: the cube root
+  // sits on the critical path of every stage). t^3 = a + b exactly: s = t^2
+  // is exact (<= 46 bits), its top 24 bits s_hi and the rest s_lo (<= 22 bits)
+  // times t (23 bits) are exact products, and x - a is exact (Sterbenz: a is
+  // within 2^-21 of x), so the numerator is rounded once. Error below 0.51
+  // ulp (the final addition), against fdlibm's 0.667 (tests/hot_path_test.cpp),
+  // for x in [2^-1000, 2^1020), where every product is exact and 2 t^3 + x is
+  // finite; beyond, fdlibm's two-division step.
   const double s = t * t;
-  r = x / s;
-  const double w = t + t;
-  r = (r - t) / (w + r);
-  return t + t * r;
+  if (hx < 0x01700000u || hx >= 0x7fb00000u) {  // x < 2^-1000 or x >= 2^1020: fdlibm's own step
+    // (below, b = s_lo t could lose bits to underflow and 2 t^3 + x overflow)
+    r = x / s;
+    const double w = t + t;
+    r = (r - t) / (w + r);
+    return t + t * r;
+  }
+  double s_hi;
+  std::uint64_t sb;
+  std::memcpy(&sb, &s, sizeof sb);
+  sb &= 0xffffffffe0000000ull;
+  std::memcpy(&s_hi, &sb, sizeof s_hi);
+  const double a = s_hi * t, b = (s - s_hi) * t;
+  const double num = (x - a) - b;
+  const double den = (a + a + x) + (b + b);
+  return t + t * (num / den);
 }
 
 #if defined(__SSE2__)
@@ -85,15 +105,18 @@ inline __m128d cbrt_positive_packed(__m128d x) {
                      _mm_set1_epi64x(static_cast<long long>(0xffffffffc0000000ull)));
   t = _mm_castsi128_pd(tb);
   const __m128d s = _mm_mul_pd(t, t);
-  r = _mm_div_pd(x, s);
-  const __m128d w = _mm_add_pd(t, t);
-  r = _mm_div_pd(_mm_sub_pd(r, t), _mm_add_pd(w, r));
-  return _mm_add_pd(t, _mm_mul_pd(t, r));
+  const __m128d s_hi = _mm_castsi128_pd(
+      _mm_and_si128(_mm_castpd_si128(s), _mm_set1_epi64x(static_cast<long long>(0xffffffffe0000000ull))));
+  const __m128d a = _mm_mul_pd(s_hi, t), b = _mm_mul_pd(_mm_sub_pd(s, s_hi), t);
+  const __m128d num = _mm_sub_pd(_mm_sub_pd(x, a), b);
+  const __m128d den = _mm_add_pd(_mm_add_pd(_mm_add_pd(a, a), x), _mm_add_pd(b, b));
+  return _mm_add_pd(t, _mm_mul_pd(t, _mm_div_pd(num, den)));
 }
 
-// Both lanes of x in cbrt_positive's fast range [DBL_MIN, inf) (false for NaN).
+// Both lanes of x in [2^-1000, 2^1020), where cbrt_positive takes its
+// one-division step (false for NaN); other lanes go through the scalar form.
 inline bool cbrt_fast_range(__m128d x) {
-  const __m128d ok = _mm_and_pd(_mm_cmpge_pd(x, _mm_set1_pd(0x1p-1022)), _mm_cmplt_pd(x, _mm_set1_pd(HUGE_VAL)));
+  const __m128d ok = _mm_and_pd(_mm_cmpge_pd(x, _mm_set1_pd(0x1p-1000)), _mm_cmplt_pd(x, _mm_set1_pd(0x1p1020)));
   return _mm_movemask_pd(ok) == 3;
 }
 }  // namespace detail

@@ -90,6 +90,27 @@ TEST(HotPathPower, CbrtPositiveIsWithinOneUlpOfLongDoubleCbrtAndStdCbrtAtSpecial
   EXPECT_TRUE(std::isnan(cbrt_positive(std::numeric_limits<double>::quiet_NaN())));
 }
 
+// The fourth round's Halley step with one division (core/power.hpp): the
+// numerator x - t^3 is formed exactly and t is within 2^-22 of the root, so
+// the step's truncation is ~2^-66 relative and the result is the final
+// addition t + t r rounded: within 0.5 ulp plus ~2^-12 ulp of the exact root
+// (0.51 allowed) for x in [2^-1000, 2^1020); long double cbrtl is the ground
+// (64-bit significand: its own error ~2^-11 of a double ulp).
+TEST(HotPathPower, CbrtPositiveIsWithinHalfAnUlpOfTheExactRootWhereItTakesTheOneDivisionStep) {
+  std::mt19937_64 g(13);
+  std::uniform_real_distribution<double> m(1.0, 2.0);
+  double worst = 0;
+  for (int e = -1000; e < 1020; e += 1)
+    for (int i = 0; i < 200; ++i) {
+      const double x = std::ldexp(m(g), e);
+      const double r = cbrt_positive(x);
+      const long double exact = cbrtl(static_cast<long double>(x));
+      const long double ulp = static_cast<long double>(std::nextafter(r, HUGE_VAL) - r);
+      worst = std::max(worst, static_cast<double>(fabsl(static_cast<long double>(r) - exact) / ulp));
+    }
+  EXPECT_LE(worst, 0.51);
+}
+
 TEST(HotPathPower, RationalFormsAreWithinFourUlpOfTheExactPowerOverZeroTinyAndHugeInputs) {
   struct R {
     int n, q;
