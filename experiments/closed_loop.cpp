@@ -41,6 +41,14 @@ Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec,
 }
 
 Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
+  return control_impl(in, x, dx, rec, info);
+}
+
+// control() and plant_derivative() as always-inline bodies: a node evaluates
+// both (node_derivative) without two more call frames per step (fourth
+// hot-path round), the public functions are these bodies.
+[[gnu::always_inline]] inline Vec3 ClosedLoop::control_impl(const TimeInputs& in, const StateVec& x, StateVec& dx,
+                                                           Sample* rec, StepInfo* info) const {
   const double t = in.t;
   const VesselState vs = vessel_state(x);
   const RefPoint& ref = in.ref;
@@ -49,9 +57,9 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
   double* xo_dot = dx.data() + 6 + nc_;
   s_.observer->evaluate(t, vs, xo, est, xo_dot);
   // Recorded: the diagnostics straight into the record, from a fresh one (a
-  // controller writes only its own extras). Otherwise into the per-thread
-  // scratch record of the stages (ClosedLoop::stage_derivative): a node reads
-  // only ue, ve and b_guarded, which every controller writes.
+  // controller writes only its own extras). Otherwise into a per-thread
+  // scratch record (stage_diagnostics()): a node reads only ue, ve and
+  // b_guarded, which every controller writes.
   if (rec) rec->diag = ControlDiagnostics{};
   ControlDiagnostics& diag = rec ? rec->diag : stage_diagnostics();
   const Vec3 tau_cmd = s_.controller->compute(t, vs, ref, est, x.data() + 6, dx.data() + 6, diag);
@@ -92,6 +100,11 @@ void ClosedLoop::plant_derivative(double t, const StateVec& x, const Vec3& tau, 
 
 void ClosedLoop::plant_derivative(const TimeInputs& in, const StateVec& x, const Vec3& tau, StateVec& dx,
                                   StepInfo* info) const {
+  plant_impl(in, x, tau, dx, info);
+}
+
+[[gnu::always_inline]] inline void ClosedLoop::plant_impl(const TimeInputs& in, const StateVec& x, const Vec3& tau,
+                                                         StateVec& dx, StepInfo* info) const {
   const VesselState vs = vessel_state(x);
   const Vec3& tau_d = in.tau_d;
   Vec3 eta_dot, nu_dot;
@@ -110,8 +123,8 @@ void ClosedLoop::derivative(double t, const StateVec& x, StateVec& dx, Sample* r
 
 void ClosedLoop::node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec,
                                  StepInfo* info) const {
-  const Vec3 tau = control(in, x, dx, rec, info);
-  plant_derivative(in, x, tau, dx, info);
+  const Vec3 tau = control_impl(in, x, dx, rec, info);
+  plant_impl(in, x, tau, dx, info);
 }
 
 }  // namespace usv

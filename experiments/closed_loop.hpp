@@ -76,6 +76,8 @@ class ClosedLoop {
     static thread_local ControlDiagnostics scratch;
     return scratch;
   }
+  Vec3 control_impl(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
+  void plant_impl(const TimeInputs& in, const StateVec& x, const Vec3& tau, StateVec& dx, StepInfo* info) const;
   // A node (recorded): control() then plant_derivative().
   void node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
   // An RK stage, nothing recorded: control() and plant_derivative() fused, the
