@@ -15,7 +15,11 @@ if(GIT_FOUND)
 endif()
 set(USV_BENCH_BUILD_TYPE "${CMAKE_BUILD_TYPE}")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" USV_BT_UPPER)
-string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${USV_BT_UPPER}}" USV_BENCH_CXX_FLAGS)
+# The flags every source is compiled with: the cache's and the top level's add_compile_options
+# (-fno-math-errno, the sanitizers when on).
+get_property(USV_DIR_COMPILE_OPTIONS DIRECTORY PROPERTY COMPILE_OPTIONS)
+string(JOIN " " USV_DIR_COMPILE_OPTIONS ${USV_DIR_COMPILE_OPTIONS})
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${USV_BT_UPPER}} ${USV_DIR_COMPILE_OPTIONS}" USV_BENCH_CXX_FLAGS)
 string(REPLACE "\"" "\\\"" USV_BENCH_CXX_FLAGS "${USV_BENCH_CXX_FLAGS}")
 configure_file(bench_build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/bench_build_info.hpp @ONLY)
 

@@ -85,7 +85,6 @@ class BinnNtsm final : public Controller {
   double surge_reach_coef_, yaw_reach_coef_;
   double m11_surge_reach_coef_;  // m11 surge_reach_coef_ (the product eq. 31 formed per call)
   YawConstants yaw_k_;           // the model products of eq. 42 and the reciprocals of m11, m22
-  double inv_sat_delta_;         // 1/sat_delta: eq. 32 as sat_scaled
 };
 
 }  // namespace usv

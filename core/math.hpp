@@ -26,8 +26,6 @@ inline double abs_pow(double x, double a) { return x == 0.0 ? (a == 0.0 ? 1.0 : 
 
 // eq. 32: sat(x) = clamp(x/delta, -1, 1).
 inline double sat(double x, double delta) { return std::clamp(x / delta, -1.0, 1.0); }
-// The same with 1/delta formed once (a multiplication per call, within an ulp of x/delta).
-inline double sat_scaled(double x, double inv_delta) { return std::clamp(x * inv_delta, -1.0, 1.0); }
 
 // eq. 18: fal(e, a, delta) = sig^a(e) for |e| > delta, e / delta^(1-a) otherwise.
 inline double fal(double e, double a, double delta) {

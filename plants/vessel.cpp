@@ -7,9 +7,15 @@ namespace {
 // a 500 000 t tanker's yaw inertia is about 3e12 kg m^2, so 1e15 is a typo or a
 // hostile value (1e308 would overflow m * u * v at the first step).
 constexpr double kMaxVesselCoefficient = 1e15;
+// And below: a model boat's surge mass is a few kg; 1e-6 (SI) is far below any
+// vessel, and keeps 1/m, which the plant and the observers multiply by, finite
+// (m = 5e-324 would make it inf and 0 * (1/m) NaN).
+constexpr double kMinVesselCoefficient = 1e-6;
 
 void require_coefficient(const std::string& path, const char* key, double v) {
   require_positive(path, key, v);
+  if (v < kMinVesselCoefficient)
+    fail_key(path, key, "must be >= 1e-6 (got " + format_number(v) + "), below any vessel");
   if (v > kMaxVesselCoefficient)
     fail_key(path, key, "must be <= 1e15 (got " + format_number(v) + "), beyond any vessel");
 }

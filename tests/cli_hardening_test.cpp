@@ -59,6 +59,9 @@ TEST_F(CliTest, DeeplyNestedSweepDescriptionIsRefusedAtOnce) {
 TEST_F(CliTest, ImplausibleVesselCoefficientsAreBadInputNotADivergence) {
   expect_bad_input(paper("paper_straight"), {kFast, "vessel.m11=1e308"}, {"vessel.m11", "must be <= 1e15"});
   expect_bad_input(paper("paper_straight"), {kFast, "vessel.d33=2e15"}, {"vessel.d33", "must be <= 1e15"});
+  // And tiny ones: 1/m22 = inf would make the plant's and the observers' 0 * (1/m) NaN.
+  expect_bad_input(paper("paper_straight"), {kFast, "vessel.m22=5e-324"}, {"vessel.m22", "must be >= 1e-6"});
+  expect_bad_input(paper("paper_straight"), {kFast, "vessel.d11=1e-9"}, {"vessel.d11", "must be >= 1e-6"});
   // The perturbed plant too: 1.2e5 * (1 + 1e12) > 1e15.
   expect_bad_input(paper("paper_straight"), {kFast, "model_error.m11=1e12"}, {"model_error", "vessel.m11"});
   fs::path out;  // a very large but possible vessel still runs
