@@ -30,14 +30,17 @@ BinnNtsm::BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::s
   mode_ = p_.derivatives == "exact" ? DerivativeMode::exact
         : p_.derivatives == "filtered" ? DerivativeMode::filtered : DerivativeMode::binn;
   steady_init_ = p_.binn_init == "steady";
-  // validate(): p, q odd positive with 1 < p/q < 2, so 2q - p > 0.
+  // validate(): p, q odd positive with p > q (the paper's condition). 2q - p is
+  // positive for p/q < 2; for p/q >= 2 the reaching power is a negative one
+  // (std::pow). Any int pair is formed in 64 bits: 2q and 3p overflow int for
+  // p, q near INT_MAX, and 2q - p itself lies in (-p, q), so fits in int.
   surge_pow_ = Power(p_.p1, p_.q1);
-  surge_reach_pow_ = Power(2 * p_.q1 - p_.p1, p_.q1);
+  surge_reach_pow_ = Power(static_cast<int>(2LL * p_.q1 - p_.p1), p_.q1);
   surge_reach_coef_ = p_.q1 / (p_.beta1 * p_.p1);  // eq. 31: (1/beta1)(q1/p1)
   yaw_pow_ = Power(p_.p2, p_.q2);
-  surge_5_3_ = 3 * p_.p1 == 5 * p_.q1;  // then 2 - p1/q1 = 1/3
-  yaw_5_3_ = 3 * p_.p2 == 5 * p_.q2;
-  yaw_reach_pow_ = Power(2 * p_.q2 - p_.p2, p_.q2);
+  surge_5_3_ = 3LL * p_.p1 == 5LL * p_.q1;  // then 2 - p1/q1 = 1/3
+  yaw_5_3_ = 3LL * p_.p2 == 5LL * p_.q2;
+  yaw_reach_pow_ = Power(static_cast<int>(2LL * p_.q2 - p_.p2), p_.q2);
   m11_surge_reach_coef_ = model_.m11 * surge_reach_coef_;
   yaw_k_ = YawConstants(model_);
   yaw_reach_coef_ = p_.eq42_coefficient == "paper" ? p_.beta2 * p_.q2 / p_.p2    // eq. 42 as printed

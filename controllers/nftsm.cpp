@@ -13,7 +13,7 @@ namespace {
 void require_nftsm_exponents(const std::string& path, const char* gk, int g, const char* hk, int h,
                              const char* pk, int p, const char* qk, int q) {
   require_odd_ratio(path, pk, p, qk, q);  // odd positive, p > q
-  if (!(p < 2 * q))
+  if (!(p < 2LL * q))
     fail_key(path, pk, std::string("must satisfy ") + pk + "/" + qk + " < 2 (got " + std::to_string(p) + "/" +
                            std::to_string(q) + ")");
   if (g <= 0) fail_key(path, gk, "must be a positive integer (got " + std::to_string(g) + ")");

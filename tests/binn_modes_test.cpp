@@ -56,6 +56,41 @@ TEST(BinnModes, SurgeLawDiffersFromExactOnlyByTheBinnSubstitution) {
   }
 }
 
+TEST(BinnModes, ExponentPairsWhoseProductsOverflowIntAreNotTakenForFiveThirds) {
+  // Integers may reach 1e9 in magnitude, so 3p and 5q (the 5/3 fast-path test)
+  // overflow int: undefined behaviour, found by fuzz_override, that the
+  // -fsanitize=undefined build of this test catches. p = 999999999 and
+  // q = 199999999 are odd with p/q = 5 + 4/q, so the law must agree with
+  // p/q = 5/1 up to the 2e-8 exponent difference and be far from 5/3.
+  const std::string big_p = "999999999", big_q = "199999999";
+  const auto build = [](const std::string& p, const std::string& q) {
+    return build_scenario(test::with(test::paper_scenario("paper_straight"),
+                                     {"controller.derivatives=exact", "controller.p1=" + p, "controller.q1=" + q,
+                                      "controller.p2=" + p, "controller.q2=" + q}));
+  };
+  const Scenario big = build(big_p, big_q), five = build("5", "1"), five_thirds = build("5", "3");
+  auto gen = test::rng(23);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int k = 0; k < 50; ++k) {
+    VesselState x;
+    x.eta = {100 * U(gen), 20 * U(gen), U(gen)};
+    x.nu = {5 + 5 * U(gen), 0.5 * U(gen), 0.05 * U(gen)};
+    const double t = 10 + 5 * U(gen);
+    const RefPoint ref = big.reference->eval(t);
+    DisturbanceEstimate est;
+    double xc[3] = {U(gen), 0, 0}, d[3];
+    ControlDiagnostics g;
+    const Vec3 tb = big.controller->compute(t, x, ref, est, xc, d, g);
+    const Vec3 t5 = five.controller->compute(t, x, ref, est, xc, d, g);
+    const Vec3 t53 = five_thirds.controller->compute(t, x, ref, est, xc, d, g);
+    for (int i : {0, 2}) {
+      ASSERT_TRUE(std::isfinite(t5[i]));
+      EXPECT_NEAR(tb[i], t5[i], 1e-6 * (1 + std::fabs(t5[i]))) << "channel " << i << " sample " << k;
+      EXPECT_GT(std::fabs(t5[i] - t53[i]), 1e-3 * (1 + std::fabs(t5[i]))) << "channel " << i << " sample " << k;
+    }
+  }
+}
+
 TEST(BinnModes, CommandFilterConvergesToExactDerivativesAsTfShrinks) {
   const auto exact = run({"controller.derivatives=exact", "simulation.t_final=20"});
   double prev = INFINITY;
