@@ -82,6 +82,19 @@ inline CosSin heading_cos_sin(double psi) {
   return detail::heading_memo.cs;
 }
 
+// heading_cos_sin with the miss inlined: for callers that are themselves out of
+// line and small (an observer's add_input), where the call frame of the miss
+// costs more than the code it adds. The same two doubles, bit for bit.
+inline CosSin heading_cos_sin_inline_miss(double psi) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &psi, sizeof bits);
+  if (bits != detail::heading_memo.bits) {
+    const SinCos sc = fast_sincos(psi);
+    detail::heading_memo = detail::HeadingMemo{bits, CosSin{sc.c, sc.s}};
+  }
+  return detail::heading_memo.cs;
+}
+
 inline bool is_odd_positive(int n) { return n > 0 && n % 2 == 1; }
 
 }  // namespace usv

@@ -84,7 +84,7 @@ inline void tau_d_hat(const Model& m, double r, double c, double s, const double
 
 // The input term of z2^': F2 tau = J M^-1 tau.
 inline void add_input(const Model& m, const VesselState& x, const Vec3& tau, double* xo_dot) {
-  const CosSin cs = heading_cos_sin(x.eta[2]);  // the heading of evaluate(): memoised
+  const CosSin cs = heading_cos_sin_inline_miss(x.eta[2]);  // the heading of evaluate(): memoised
   const double c = cs.c, s = cs.s;
   const double a0 = tau[0] * m.im11, a1 = tau[1] * m.im22;
   xo_dot[3] += c * a0 - s * a1;

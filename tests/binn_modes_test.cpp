@@ -27,6 +27,20 @@ std::vector<Sample> run(const std::vector<std::string>& sets) {
   return c.s;
 }
 
+// A state near the paper_straight path (surge 0..10 m/s) at a time in [5, 15] s.
+struct RandomPoint {
+  VesselState x;
+  double t;
+};
+RandomPoint random_point(std::mt19937_64& gen) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  RandomPoint p;
+  p.x.eta = {100 * U(gen), 20 * U(gen), U(gen)};
+  p.x.nu = {5 + 5 * U(gen), 0.5 * U(gen), 0.05 * U(gen)};
+  p.t = 10 + 5 * U(gen);
+  return p;
+}
+
 TEST(BinnModes, SurgeLawDiffersFromExactOnlyByTheBinnSubstitution) {
   // tau_u(binn) - tau_u(exact) = m11 (Xu' - alpha_u') at the same state (eq. 31 vs eq. 28).
   const Scenario binn = build_scenario(test::paper_scenario("paper_straight"));
@@ -36,10 +50,9 @@ TEST(BinnModes, SurgeLawDiffersFromExactOnlyByTheBinnSubstitution) {
   auto gen = test::rng(21);
   std::uniform_real_distribution<double> U(-1, 1);
   for (int k = 0; k < 50; ++k) {
-    VesselState x;
-    x.eta = {100 * U(gen), 20 * U(gen), U(gen)};
-    x.nu = {5 + 5 * U(gen), 0.5 * U(gen), 0.05 * U(gen)};
-    const double t = 10 + 5 * U(gen);
+    const RandomPoint pt = random_point(gen);
+    const VesselState& x = pt.x;
+    const double t = pt.t;
     const RefPoint ref = binn.reference->eval(t);
     DisturbanceEstimate est;
     est.tau_d_hat = {100 * U(gen), 10 * U(gen), 1000 * U(gen)};
@@ -72,10 +85,9 @@ TEST(BinnModes, ExponentPairsWhoseProductsOverflowIntAreNotTakenForFiveThirds) {
   auto gen = test::rng(23);
   std::uniform_real_distribution<double> U(-1, 1);
   for (int k = 0; k < 50; ++k) {
-    VesselState x;
-    x.eta = {100 * U(gen), 20 * U(gen), U(gen)};
-    x.nu = {5 + 5 * U(gen), 0.5 * U(gen), 0.05 * U(gen)};
-    const double t = 10 + 5 * U(gen);
+    const RandomPoint pt = random_point(gen);
+    const VesselState& x = pt.x;
+    const double t = pt.t;
     const RefPoint ref = big.reference->eval(t);
     DisturbanceEstimate est;
     double xc[3] = {U(gen), 0, 0}, d[3];

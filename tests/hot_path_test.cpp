@@ -271,8 +271,11 @@ TEST(HotPathPower, SigPairEqualsTheTwoSigsBitForBitSharingTheRootOrNot) {
 TEST(HotPathHeading, MemoisedCosSinIsFastSinCosBitForBitWhateverTheMemoHeld) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Repeats (memo hits), changes (misses), the signed zeros and NaN.
-  for (double psi : {0.0, 0.3, 0.3, -0.0, 0.0, -2.5, 1e6, 1e6, 3.141592653589793, nan, 0.3, -0.0, -0.0}) {
-    const CosSin cs = heading_cos_sin(psi);
+  // Both entries, interleaved: heading_cos_sin_inline_miss shares the memo.
+  int k = 0;
+  for (double psi : {0.0, 0.3, 0.3, -0.0, 0.0, -2.5, 1e6, 1e6, 3.141592653589793, nan, 0.3, -0.0, -0.0, 0.7, 0.7,
+                     -1.0, -1.0, 0.0}) {
+    const CosSin cs = (k++ % 3 == 1) ? heading_cos_sin_inline_miss(psi) : heading_cos_sin(psi);
     if (std::isnan(psi)) {
       EXPECT_TRUE(std::isnan(cs.c) && std::isnan(cs.s));
       continue;
