@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include <signal.h>
+#include <time.h>
 #include <unistd.h>
 
 namespace usv {
@@ -19,24 +20,48 @@ constexpr std::size_t kPathMax = 4096;
 std::atomic<int> g_state[kSlots];
 char g_path[kSlots][kPathMax];
 
+// Files first, then the folders among the registrations (an output folder this
+// process created): rmdir removes only an empty folder, so results stay.
 void remove_temporaries_signal_safe() {
   for (int i = 0; i < kSlots; ++i)
     if (g_state[i].load(std::memory_order_acquire) == 2) ::unlink(g_path[i]);
+  for (int i = 0; i < kSlots; ++i)
+    if (g_state[i].load(std::memory_order_acquire) == 2) ::rmdir(g_path[i]);
+}
+
+void say_signal_safe(const char* msg) {
+  const ssize_t n = ::write(STDERR_FILENO, msg, std::strlen(msg));
+  (void)n;
+}
+
+// The time of the first signal: a repeat within kRepeatWindowNs is the same
+// request delivered twice (GNU timeout signals its child and then the child's
+// process group), not a second request to stop at once.
+constexpr long long kRepeatWindowNs = 1000000000LL;
+std::atomic<long long> g_first_ns{0};
+long long monotonic_ns() {
+  struct timespec ts;
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);  // async-signal-safe (POSIX)
+  return static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
 extern "C" void on_alarm(int) {
   const int sig = g_signal.load();
   remove_temporaries_signal_safe();
+  say_signal_safe("usvbench: interrupted and not stopping by itself: stopped at once; temporaries removed\n");
   ::_exit(128 + (sig > 0 ? sig : SIGINT));
 }
 
 extern "C" void on_signal(int sig) {
   int expected = 0;
   if (!g_signal.compare_exchange_strong(expected, sig)) {
-    // A second signal: stop now.
+    if (expected == sig && monotonic_ns() - g_first_ns.load() < kRepeatWindowNs) return;  // the same, twice
+    // A second request: stop now.
     remove_temporaries_signal_safe();
+    say_signal_safe("usvbench: second signal: stopped at once; temporaries removed\n");
     ::_exit(128 + expected);
   }
+  g_first_ns.store(monotonic_ns());
   ::alarm(kInterruptGraceSeconds);  // and stop anyway if nobody checks the flag
 }
 

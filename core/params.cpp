@@ -188,7 +188,7 @@ void ParamReader::operator()(const char* key, int& v) {
   }
   if (j->is_number_float()) {
     const double d = j->get<double>();
-    if (std::floor(d) == d && std::fabs(d) < 1e9) {
+    if (std::floor(d) == d && std::fabs(d) <= 1e9) {  // the bound of the integer branch
       v = static_cast<int>(d);
       return;
     }

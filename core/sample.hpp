@@ -42,6 +42,7 @@ struct StepInfo {
   bool saturated = false;            // the command exceeded an actuator limit
   bool b_guarded = false;            // the controller hit its |b| >= b_min guard
   bool command_finite = true;        // the commanded tau (before the limits) is finite
+  bool surfaces_finite = true;       // the controller's sliding surfaces s1, s2 are finite
 };
 
 // Receives a run's output samples (every simulation.output_interval) and its

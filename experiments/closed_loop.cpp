@@ -62,6 +62,7 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
   // b_guarded, which every controller writes.
   if (rec) rec->diag = ControlDiagnostics{};
   ControlDiagnostics& diag = rec ? rec->diag : stage_diagnostics();
+  if (!rec) diag.s1 = diag.s2 = 0;  // checked below: not a value left by another run on this thread
   const Vec3 tau_cmd = s_.controller->compute(t, vs, ref, est, x.data() + 6, dx.data() + 6, diag);
   const Vec3 tau = vessel_.apply_limits(tau_cmd);
   s_.observer->add_input(vs, tau, xo, xo_dot);
@@ -76,6 +77,8 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
     info->saturated = vessel_.saturated(tau_cmd);
     info->b_guarded = diag.b_guarded;
     info->command_finite = tau_cmd.allFinite();
+    // A surface can overflow while sat() keeps the command finite (|ue|^(p1/q1) for a huge p1/q1).
+    info->surfaces_finite = std::isfinite(diag.s1) && std::isfinite(diag.s2);
   }
   if (rec) {
     rec->t = t;

@@ -48,30 +48,37 @@ OutputLock::OutputLock(const std::string& dir) : dir_(dir), path_((fs::path(dir)
   created_dir_ = !fs::exists(dir_, ec);
   fs::create_directories(dir_, ec);
   if (ec) throw IoError("cannot create output folder " + dir_ + ": " + ec.message());
-  for (;;) {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw_io_error("cannot create lock file", path_, errno);
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int err = errno;
-      const long pid = err == EWOULDBLOCK ? read_pid(fd_) : -1;
+  if (created_dir_) dir_slot_ = register_temporary(dir_);
+  try {
+    for (;;) {
+      fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (fd_ < 0) throw_io_error("cannot create lock file", path_, errno);
+      if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+        const int err = errno;
+        const long pid = err == EWOULDBLOCK ? read_pid(fd_) : -1;
+        ::close(fd_);
+        fd_ = -1;
+        if (err == EWOULDBLOCK) throw OutputFolderBusy(dir_, pid);
+        throw_io_error("cannot lock", path_, err);
+      }
+      // The previous holder unlinks the file on release: retry if we locked an unlinked inode.
+      struct stat a {}, b {};
+      if (::fstat(fd_, &a) == 0 && ::stat(path_.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino)
+        break;
       ::close(fd_);
       fd_ = -1;
-      if (err == EWOULDBLOCK) throw OutputFolderBusy(dir_, pid);
-      throw_io_error("cannot lock", path_, err);
     }
-    // The previous holder unlinks the file on release: retry if we locked an unlinked inode.
-    struct stat a {}, b {};
-    if (::fstat(fd_, &a) == 0 && ::stat(path_.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino)
-      break;
-    ::close(fd_);
-    fd_ = -1;
-  }
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
-    const int err = errno;
-    ::unlink(path_.c_str());
-    ::close(fd_);
-    throw_io_error("cannot write", path_, err);
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+      const int err = errno;
+      ::unlink(path_.c_str());
+      ::close(fd_);
+      throw_io_error("cannot write", path_, err);
+    }
+  } catch (...) {  // the destructor will not run
+    unregister_temporary(dir_slot_);
+    if (created_dir_) ::rmdir(dir_.c_str());
+    throw;
   }
   slot_ = register_temporary(path_);  // a forced exit on a signal removes it too
   remove_stale_temporaries(dir_);
@@ -82,6 +89,7 @@ OutputLock::~OutputLock() {
   ::unlink(path_.c_str());  // while still holding the lock (see the retry above)
   unregister_temporary(slot_);
   ::close(fd_);
+  unregister_temporary(dir_slot_);
   if (created_dir_) ::rmdir(dir_.c_str());  // only succeeds if nothing was written
 }
 

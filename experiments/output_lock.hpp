@@ -42,6 +42,7 @@ class OutputLock {
   int fd_ = -1;
   int slot_ = -1;
   bool created_dir_ = false;
+  int dir_slot_ = -1;  // the folder this lock created, removed (if empty) by a forced exit on a signal
 };
 
 }  // namespace usv

@@ -45,6 +45,12 @@ void SimulationParams::validate(const std::string& path) const {
   if (t_final / dt > 1e9)
     fail_key(path, "t_final", "gives more than 1e9 steps of dt (t_final " + format_number(t_final) + ", dt " +
                                   format_number(dt) + "): shorten t_final or raise dt");
+  if (integrator != "rk4" && t_final / max_step > 1e9)
+    fail_key(path, "max_step", "gives more than 1e9 steps of max_step (t_final " + format_number(t_final) +
+                                   ", max_step " + format_number(max_step) + "): raise max_step");
+  if (control_period > t_final)
+    fail_key(path, "control_period", "must not exceed t_final (got " + format_number(control_period) +
+                                         ", t_final " + format_number(t_final) + ")");
   if (!is_multiple(t_final, dt) && integrator == "rk4")
     fail_key(path, "t_final", "must be a whole multiple of dt for rk4 (got t_final " + format_number(t_final) +
                                   ", dt " + format_number(dt) + ")");

@@ -240,6 +240,10 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
         mark_diverged(st, t, "control input or state derivative is not finite");
         return false;
       }
+      if (!info.surfaces_finite) {
+        mark_diverged(st, t, "sliding surface s1 or s2 is not finite");
+        return false;
+      }
       st.t_end = t;
       if (record) emit(smp);
       sink.on_step(info);

@@ -192,6 +192,10 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
     cr.finish();
     s.configs.push_back(cfg);
   }
+  // One bit per task and a counter per 64 (experiments/journal.cpp): 2e9 tasks keep that near 0.5 GB.
+  if (static_cast<double>(s.runs) * static_cast<double>(s.configs.size()) > 2e9)
+    fail_key("", "runs", "times the " + std::to_string(s.configs.size()) +
+                             " configurations must be at most 2e9 tasks (got " + std::to_string(s.runs) + " runs)");
   if (const json* st = rd.find("statistics")) {
     if (!st->is_object()) throw InputError("statistics: must be an object {\"bootstrap\": {...}}");
     ParamReader sr(*st, "statistics");

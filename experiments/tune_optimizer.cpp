@@ -166,8 +166,13 @@ OptimizeResult optimize(const std::vector<TuneParam>& params, const OptimizerSet
   const long polish_budget =
       s.polish.empty() ? 0 : std::min(s.budget - 1, static_cast<long>(std::floor(s.budget * s.polish_fraction)));
   const long first_budget = s.budget - polish_budget;
-  r.stage_results.push_back(
-      result_name(run_stage(s.algorithm, params, s, s.seed, first_budget, x0, f, should_stop, r)));
+  const nlopt_result first = run_stage(s.algorithm, params, s, s.seed, first_budget, x0, f, should_stop, r);
+  r.stage_results.push_back(result_name(first));
+  // A stage that failed before its first evaluation (NLopt out of memory, say)
+  // leaves no best point for the polish or the report.
+  if (r.best.size() != params.size())
+    throw std::runtime_error("optimizer: " + s.algorithm + " stopped before its first evaluation (NLopt: " +
+                             result_name(first) + ")");
   if (!s.polish.empty() && !r.stopped && r.evaluations < s.budget) {
     std::vector<double> xb(params.size());
     for (std::size_t i = 0; i < params.size(); ++i) xb[i] = to_unit(params[i], r.best[i]);

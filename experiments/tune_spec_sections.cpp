@@ -225,6 +225,12 @@ void read_optimizer(ParamReader& rd, TuneSpec& s) {
     fail_key("optimizer", "population",
              "must be 0 (NLopt's default) or at least the number of tuned parameters + 1 = " + std::to_string(n + 1) +
                  " (got " + std::to_string(static_cast<long long>(o.population)) + ")");
+  // Its (n + 1) x population doubles must fit in memory: at most 1e7 of them (80 MB).
+  if (o.population > 0 && static_cast<double>(n + 1) * o.population > 1e7)
+    fail_key("optimizer", "population",
+             "must be at most 1e7 / (the number of tuned parameters + 1) = " +
+                 std::to_string(static_cast<long long>(1e7 / static_cast<double>(n + 1))) + " (got " +
+                 std::to_string(static_cast<long long>(o.population)) + ")");
   if (!polish_given) o.polish = is_global_algorithm(o.algorithm) ? "LN_BOBYQA" : "";
   // BOBYQA needs two or more variables; one parameter gets LN_SBPLX instead.
   if (s.params.size() < 2) {

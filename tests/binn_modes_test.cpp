@@ -103,6 +103,25 @@ TEST(BinnModes, ExponentPairsWhoseProductsOverflowIntAreNotTakenForFiveThirds) {
   }
 }
 
+TEST(BinnModes, ASurfaceThatOverflowsIsADivergenceEvenWhileSatKeepsTheCommandFinite) {
+  // p1/q1 = 999999999: |ue|^(p1/q1) is inf for |ue| > 1 at the start (u = 0,
+  // alpha_u of a few m/s), so s1 = -inf; sat(s1) = -1 and |ue|^(2 - p1/q1) = 0
+  // keep tau_u finite. The run was reported as converged with s1 = -inf in
+  // every row (hostile tester); it must stop at t = 0 naming the surface.
+  const Scenario sc = build_scenario(
+      test::with(test::paper_scenario("paper_straight"), {"controller.p1=999999999", "controller.q1=1"}));
+  SampleSink none;
+  const RunStatus st = run_simulation(sc, none);
+  EXPECT_TRUE(st.diverged);
+  EXPECT_EQ(st.diverged_time, 0.0);
+  EXPECT_EQ(st.diverged_reason, "sliding surface s1 or s2 is not finite");
+  // The paper's exponents on the same scenario run to the end.
+  const RunStatus ok = run_simulation(build_scenario(test::with(test::paper_scenario("paper_straight"),
+                                                                {"simulation.t_final=1"})),
+                                      none);
+  EXPECT_FALSE(ok.diverged) << ok.diverged_reason;
+}
+
 TEST(BinnModes, CommandFilterConvergesToExactDerivativesAsTfShrinks) {
   const auto exact = run({"controller.derivatives=exact", "simulation.t_final=20"});
   double prev = INFINITY;

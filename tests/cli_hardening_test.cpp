@@ -166,6 +166,46 @@ TEST_F(CliTest, SigintAndSigtermDuringSimulateExit130And143LeavingNoTemporary) {
   expect_signal_stops_simulate(this, root_ / "term", SIGTERM, 143, "term", root_);
 }
 
+TEST_F(CliTest, OneSigtermDeliveredTwiceIsOneRequestAndALaterSecondSignalStopsAtOnce) {
+  // GNU timeout signals its child and then the child's process group: the same
+  // SIGTERM twice within microseconds. That once took the "second signal"
+  // path: exit without a word, the new output folder left behind.
+  const fs::path out = root_ / "twice";
+  const pid_t p = spawn_usvbench({"simulate", paper("paper_straight"), "--out", out.string(), "--set",
+                                  "simulation.t_final=1e5", "--set", "simulation.output_interval=1"},
+                                 root_ / "twice.out", root_ / "twice.err");
+  ASSERT_GT(p, 0);
+  const fs::path tmp = out / (".trajectory.csv.tmp" + std::to_string(p));
+  ASSERT_TRUE(wait_until([&] { return fs::exists(tmp); }, 20)) << "the run never started writing";
+  ::kill(p, SIGTERM);
+  std::this_thread::sleep_for(std::chrono::microseconds(200));
+  ::kill(p, SIGTERM);  // the run is still stopping: it looks at the flag every 256 steps
+  EXPECT_EQ(wait_for(p, 30), 143) << read_text(root_ / "twice.err");
+  EXPECT_NE(read_text(root_ / "twice.err").find("interrupted by SIGTERM"), std::string::npos)
+      << read_text(root_ / "twice.err");
+  EXPECT_FALSE(fs::exists(out)) << files_in(out).size() << " files left";
+
+  // A second request a second later, while in-memory Monte Carlo runs (which
+  // never look at the flag) use their grace time: out at once, saying so.
+  const std::string sw = tiny_sweep(root_, 100000, 100);
+  const fs::path mc = root_ / "mc2";
+  const pid_t q = spawn_usvbench({"montecarlo", sw, "--out", mc.string(), "--no-figures", "--threads", "2"},
+                                 root_ / "mc2.out", root_ / "mc2.err");
+  ASSERT_GT(q, 0);
+  ASSERT_TRUE(wait_until([&] { return fs::exists(mc / "sweep.json"); }, 30));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(q, SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));  // past the 1 s repeat window, inside the 2 s grace
+  const auto t0 = std::chrono::steady_clock::now();
+  ::kill(q, SIGINT);
+  EXPECT_EQ(wait_for(q, 30), 130) << read_text(root_ / "mc2.err");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.7);
+  EXPECT_NE(read_text(root_ / "mc2.err").find("second signal: stopped at once"), std::string::npos)
+      << read_text(root_ / "mc2.err");
+  EXPECT_FALSE(has_temporary(mc));
+  EXPECT_FALSE(fs::exists(mc / ".usvbench.lock"));
+}
+
 TEST_F(CliTest, SigintDuringMontecarloStopsWithinTheGraceTime) {
   // In-memory runs never check the flag: the handler's forced exit stops the process.
   const std::string sw = tiny_sweep(root_, 100000, 100);

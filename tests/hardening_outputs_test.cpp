@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <fstream>
@@ -230,6 +231,26 @@ TEST(SweepChecks, RunsBeyondTheIntegerRangeAreRejected) {  // fuzz_sweep: UB in 
   EXPECT_NE(error_of([&] { sweep_from_json(s, test::source_path("sweeps")); }).find("runs: must be an integer in [1, "
                                                                                     "1000000000]"),
             std::string::npos);
+}
+
+TEST(SweepChecks, RunsTimesConfigurationsBeyond2e9TasksAreRefusedNamingRuns) {
+  // One journal bit per task and a counter per 64: 64 configurations x 1e9 runs
+  // wanted ~16 GB and ended in std::bad_alloc (hostile tester).
+  json s = small_sweep();
+  const std::size_t configs = s["configurations"].size();
+  ASSERT_GE(configs, 2u);
+  s["runs"] = 1e9;  // 1e9 x configs > 2e9 once there are 3 or more
+  while (s["configurations"].size() < 3) {
+    json c = s["configurations"][0];
+    c["name"] = c["name"].get<std::string>() + "_copy";
+    s["configurations"].push_back(c);
+  }
+  const std::string e = error_of([&] { sweep_from_json(s, test::source_path("sweeps")); });
+  EXPECT_EQ(e.rfind("runs: times the", 0), 0u) << e;
+  EXPECT_NE(e.find("at most 2e9 tasks"), std::string::npos) << e;
+  s["runs"] = 2e9 / static_cast<double>(s["configurations"].size());
+  s["runs"] = std::floor(s["runs"].get<double>());
+  EXPECT_EQ(error_of([&] { sweep_from_json(s, test::source_path("sweeps")); }), "NO ERROR");
 }
 
 TEST(SweepChecks, SeedInSweepFileTakesTheFullRange) {

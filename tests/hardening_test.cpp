@@ -176,6 +176,38 @@ TEST(SimulationKeys, OutputIntervalBeyondTFinalAndHugeTFinalBlameTheRightKey) {
   EXPECT_NE(e.find("1e9 steps"), std::string::npos) << e;
 }
 
+TEST(SimulationKeys, ControlPeriodBeyondTFinalAndDp5MaxStepGivingOver1e9StepsAreRefused) {
+  // Found by a hostile tester: control_period = 1e6 allocated 1e9 stored states
+  // (std::bad_alloc without a key), max_step = 5e-324 ran for minutes.
+  const json base = test::paper_scenario("paper_straight");
+  std::string e = error_of([&] {
+    build_scenario(test::with(base, {"simulation.t_final=1", "simulation.control_period=1e6"}));
+  });
+  EXPECT_EQ(e.rfind("simulation.control_period: must not exceed t_final", 0), 0u) << e;
+  EXPECT_NO_THROW(build_scenario(test::with(base, {"simulation.t_final=1", "simulation.control_period=1"})));
+  e = error_of([&] {
+    build_scenario(test::with(base, {"simulation.integrator=dp5", "simulation.max_step=5e-324"}));
+  });
+  EXPECT_EQ(e.rfind("simulation.max_step:", 0), 0u) << e;
+  EXPECT_NE(e.find("1e9 steps"), std::string::npos) << e;
+  // rk4 ignores max_step; 100 s / 1e-7 s is exactly 1e9 steps, still allowed.
+  EXPECT_NO_THROW(build_scenario(test::with(base, {"simulation.max_step=5e-324"})));
+  EXPECT_NO_THROW(build_scenario(test::with(base, {"simulation.integrator=dp5", "simulation.max_step=1e-7"})));
+}
+
+TEST(IntegerKeys, AWholeFloatUpTo1e9InMagnitudeIsTheSameIntegerAsItsIntegerSpelling) {
+  // 1000000000 was accepted and 1e9 refused ("must be an integer, not 1e+09").
+  for (const char* v : {"1e9", "1000000000.0", "1000000000"}) {
+    json j = test::paper_scenario("paper_straight");
+    j["controller"]["p1"] = json::parse(v);
+    EXPECT_EQ(error_of([&] { build_scenario(j); }), "controller.p1: must be an odd positive integer (got 1000000000)")
+        << v;
+  }
+  json j = test::paper_scenario("paper_straight");
+  j["controller"]["p1"] = 1.0000000001e9;
+  EXPECT_NE(error_of([&] { build_scenario(j); }).find("must be an integer"), std::string::npos);
+}
+
 TEST(SimulationKeys, OutputSizeGuardRefusesHugeTrajectories) {
   const Scenario big = build_scenario(test::with(test::paper_scenario("paper_straight"), {"simulation.t_final=1e6"}));
   const std::string e = error_of([&] { check_output_size(big, "/tmp"); });

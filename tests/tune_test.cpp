@@ -243,6 +243,10 @@ TEST_F(TuneTest, BadTuneFilesExit2NamingTheKeyAndWriteNothing) {
       {[](json& j) { j["optimizer"]["algorithm"] = "GN_CRS2_LM"; j["optimizer"]["population"] = 2; },
        {"optimizer.population", "at least the number of tuned parameters + 1 = 3"}},
       {[](json& j) { j["optimizer"]["population"] = 1; }, {"optimizer.population"}},
+      // (n + 1) x population doubles: 1e9 made NLopt run out of memory before its
+      // first evaluation and the polish then read an empty best point (exit 139).
+      {[](json& j) { j["optimizer"]["algorithm"] = "GN_CRS2_LM"; j["optimizer"]["population"] = 1000000000; },
+       {"optimizer.population", "at most 1e7 / (the number of tuned parameters + 1) = 3333333"}},
       {[](json& j) { j["objective"]["terms"][0]["metric"] = "itea"; }, {"objective.terms.0.metric", "itea", metric_names_joined()}},
       {[](json& j) { j["objective"]["constraints"] = {{{"metric", "peak_tau"}, {"max", 3e5}}}; },
        {"objective.constraints.0.metric", "peak_tau", metric_names_joined()}},
