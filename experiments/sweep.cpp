@@ -221,7 +221,9 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
       for (std::size_t i = 0; i < s.variables.size(); ++i)
         if (what.rfind(s.variables[i].key + ":", 0) == 0)
           hint = " (drawn by variables." + std::to_string(i) +
-                 "; variables apply to every configuration, and this one has no such key)";
+                 (what.find("unknown key") != std::string::npos
+                      ? "; variables apply to every configuration, and this one has no such key)"
+                      : ", in run 0)");
       throw InputError("configurations." + std::to_string(c) + " (" + s.configs[c].name + "): " + what + hint);
     }
   }

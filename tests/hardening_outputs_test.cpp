@@ -191,6 +191,15 @@ TEST(SweepChecks, IncoherentVariablesAreRejectedNamingTheVariable) {
   e = err(s);
   EXPECT_NE(e.find("configurations.0 (smc)"), std::string::npos) << e;
   EXPECT_NE(e.find("variables.0"), std::string::npos) << e;
+  EXPECT_NE(e.find("this one has no such key"), std::string::npos) << e;
+  // A key every configuration has, drawn out of range: the draw is named, not a missing key.
+  s = small_sweep();
+  s["variables"] = json::array({json{{"key", "simulation.divergence_bound"}, {"distribution", "uniform"},
+                                     {"low", -2}, {"high", -1}}});
+  e = err(s);
+  EXPECT_NE(e.find("simulation.divergence_bound: must be"), std::string::npos) << e;
+  EXPECT_NE(e.find("(drawn by variables.0, in run 0)"), std::string::npos) << e;
+  EXPECT_EQ(e.find("no such key"), std::string::npos) << e;
   // Two variables on one key.
   s = small_sweep();
   s["variables"].push_back(s["variables"][4]);
