@@ -1,6 +1,7 @@
 #include "core/interrupt.hpp"
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstring>
 
@@ -29,8 +30,9 @@ void remove_temporaries_signal_safe() {
     if (g_state[i].load(std::memory_order_acquire) == 2) ::rmdir(g_path[i]);
 }
 
-void say_signal_safe(const char* msg) {
-  const ssize_t n = ::write(STDERR_FILENO, msg, std::strlen(msg));
+template <std::size_t N>
+void say_signal_safe(const char (&msg)[N]) {  // a literal: its length without strlen
+  const ssize_t n = ::write(STDERR_FILENO, msg, N - 1);
   (void)n;
 }
 
@@ -38,7 +40,9 @@ void say_signal_safe(const char* msg) {
 // request delivered twice (GNU timeout signals its child and then the child's
 // process group), not a second request to stop at once.
 constexpr long long kRepeatWindowNs = 1000000000LL;
-std::atomic<long long> g_first_ns{0};
+std::atomic<long long> g_first_ns{0};  // 0: the first signal's handler has not stored it yet
+static_assert(std::atomic<long long>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
+              "the signal handlers need lock-free atomics");
 long long monotonic_ns() {
   struct timespec ts;
   ::clock_gettime(CLOCK_MONOTONIC, &ts);  // async-signal-safe (POSIX)
@@ -53,16 +57,25 @@ extern "C" void on_alarm(int) {
 }
 
 extern "C" void on_signal(int sig) {
+  const int saved_errno = errno;
+  const long long now = monotonic_ns();  // before the flag: a repeat on another thread may arrive at once
   int expected = 0;
   if (!g_signal.compare_exchange_strong(expected, sig)) {
-    if (expected == sig && monotonic_ns() - g_first_ns.load() < kRepeatWindowNs) return;  // the same, twice
+    // The same signal again within the window, or before the first handler
+    // stored its time (another thread of this process took it meanwhile).
+    const long long first = g_first_ns.load();
+    if (expected == sig && (first == 0 || now - first < kRepeatWindowNs)) {
+      errno = saved_errno;
+      return;
+    }
     // A second request: stop now.
     remove_temporaries_signal_safe();
     say_signal_safe("usvbench: second signal: stopped at once; temporaries removed\n");
     ::_exit(128 + expected);
   }
-  g_first_ns.store(monotonic_ns());
+  g_first_ns.store(now);
   ::alarm(kInterruptGraceSeconds);  // and stop anyway if nobody checks the flag
+  errno = saved_errno;
 }
 
 }  // namespace
@@ -113,6 +126,7 @@ void unregister_temporary(int slot) {
 namespace test_hooks {
 void reset_interrupt() {
   ::alarm(0);
+  g_first_ns.store(0);
   g_signal.store(0);
 }
 }  // namespace test_hooks

@@ -4,8 +4,11 @@
 // then exits 128 + signal (130 for SIGINT, 143 for SIGTERM).
 //
 // Code that never checks the flag still stops: kInterruptGraceSeconds after the
-// first signal, or at once on a second one, the handler removes every
-// registered temporary (unlink(2) only) and calls _exit(128 + signal).
+// first signal, or at once on a second request, the handler removes every
+// registered temporary (unlink(2), then rmdir(2) of registered folders, which
+// removes only empty ones), says so on stderr and calls _exit(128 + signal).
+// The same signal again within 1 s of the first is not a second request: GNU
+// timeout delivers its SIGTERM to the process and then to its process group.
 #pragma once
 
 #include <stdexcept>
@@ -34,7 +37,7 @@ int interrupt_signal();
 // Throws Interrupted if a signal arrived.
 void throw_if_interrupted();
 
-// Files the forced exit removes. register_temporary returns a slot (or -1 when
+// Files (and empty folders) the forced exit removes. register_temporary returns a slot (or -1 when
 // the fixed table is full; the normal unwinding still removes the file).
 int register_temporary(const std::string& path);
 void unregister_temporary(int slot);

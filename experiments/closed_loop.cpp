@@ -58,8 +58,8 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
   s_.observer->evaluate(t, vs, xo, est, xo_dot);
   // Recorded: the diagnostics straight into the record, from a fresh one (a
   // controller writes only its own extras). Otherwise into a per-thread
-  // scratch record (stage_diagnostics()): a node reads only ue, ve and
-  // b_guarded, which every controller writes.
+  // scratch record (stage_diagnostics()): a node reads only ue, ve, s1, s2
+  // and b_guarded, which every controller writes (s1, s2 zeroed first all the same).
   if (rec) rec->diag = ControlDiagnostics{};
   ControlDiagnostics& diag = rec ? rec->diag : stage_diagnostics();
   if (!rec) diag.s1 = diag.s2 = 0;  // checked below: not a value left by another run on this thread

@@ -68,7 +68,7 @@ class ClosedLoop {
 
  private:
   // Where control() without a record has the controller write the
-  // diagnostics it reads only three fields of: one scratch record per thread
+  // diagnostics it reads only five fields of: one scratch record per thread
   // instead of a fresh one, whose default initialisation (15 stores, not
   // removable across the virtual call) every node would pay for. (A stage
   // calls Controller::compute_stage, which need not write them at all.)

@@ -73,9 +73,15 @@ OutputLock::OutputLock(const std::string& dir) : dir_(dir), path_((fs::path(dir)
       const int err = errno;
       ::unlink(path_.c_str());
       ::close(fd_);
+      fd_ = -1;
       throw_io_error("cannot write", path_, err);
     }
   } catch (...) {  // the destructor will not run
+    if (fd_ >= 0) {  // locked, then failed (writing the PID): release and remove the lock file
+      ::unlink(path_.c_str());
+      ::close(fd_);
+      fd_ = -1;
+    }
     unregister_temporary(dir_slot_);
     if (created_dir_) ::rmdir(dir_.c_str());
     throw;

@@ -60,6 +60,11 @@ void SimulationParams::validate(const std::string& path) const {
   if (control_period > 0 && !is_multiple(control_period, dt))
     fail_key(path, "control_period", "must be a whole multiple of dt (got " + format_number(control_period) +
                                          ", dt " + format_number(dt) + ")");
+  // The sampled-data stepper keeps every dt state of one period (integrators/sampled_data.hpp):
+  // 1e5 of them are ~40 MB.
+  if (control_period / dt > 1e5)
+    fail_key(path, "control_period", "gives more than 1e5 steps of dt per control period (control_period " +
+                                         format_number(control_period) + ", dt " + format_number(dt) + ")");
   if (control_period > 0 && integrator != "rk4")
     fail_key(path, "control_period", "sampled-data control runs with integrator \"rk4\"");
 }

@@ -192,10 +192,11 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
     cr.finish();
     s.configs.push_back(cfg);
   }
-  // One bit per task and a counter per 64 (experiments/journal.cpp): 2e9 tasks keep that near 0.5 GB.
-  if (static_cast<double>(s.runs) * static_cast<double>(s.configs.size()) > 2e9)
-    fail_key("", "runs", "times the " + std::to_string(s.configs.size()) +
-                             " configurations must be at most 2e9 tasks (got " + std::to_string(s.runs) + " runs)");
+  // The journal keeps one bit per task and a counter per 64 (experiments/journal.cpp), for the
+  // whole sweep when it is finalised or merged (a shard holds only its own): 8e9 tasks, ~2 GB.
+  if (static_cast<double>(s.runs) * static_cast<double>(s.configs.size()) > 8e9)
+    fail_key("", "runs", "(or --runs) times the " + std::to_string(s.configs.size()) +
+                             " configurations must be at most 8e9 tasks (got " + std::to_string(s.runs) + " runs)");
   if (const json* st = rd.find("statistics")) {
     if (!st->is_object()) throw InputError("statistics: must be an object {\"bootstrap\": {...}}");
     ParamReader sr(*st, "statistics");

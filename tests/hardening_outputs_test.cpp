@@ -242,22 +242,22 @@ TEST(SweepChecks, RunsBeyondTheIntegerRangeAreRejected) {  // fuzz_sweep: UB in 
             std::string::npos);
 }
 
-TEST(SweepChecks, RunsTimesConfigurationsBeyond2e9TasksAreRefusedNamingRuns) {
+TEST(SweepChecks, RunsTimesConfigurationsBeyond8e9TasksAreRefusedNamingRuns) {
   // One journal bit per task and a counter per 64: 64 configurations x 1e9 runs
-  // wanted ~16 GB and ended in std::bad_alloc (hostile tester).
+  // wanted ~16 GB and ended in std::bad_alloc (hostile tester); 8e9 tasks are ~2 GB.
   json s = small_sweep();
   const std::size_t configs = s["configurations"].size();
   ASSERT_GE(configs, 2u);
-  s["runs"] = 1e9;  // 1e9 x configs > 2e9 once there are 3 or more
-  while (s["configurations"].size() < 3) {
+  s["runs"] = 1e9;  // 1e9 x configs > 8e9 once there are 9 or more
+  while (s["configurations"].size() < 9) {
     json c = s["configurations"][0];
-    c["name"] = c["name"].get<std::string>() + "_copy";
+    c["name"] = c["name"].get<std::string>() + "_" + std::to_string(s["configurations"].size());
     s["configurations"].push_back(c);
   }
   const std::string e = error_of([&] { sweep_from_json(s, test::source_path("sweeps")); });
-  EXPECT_EQ(e.rfind("runs: times the", 0), 0u) << e;
-  EXPECT_NE(e.find("at most 2e9 tasks"), std::string::npos) << e;
-  s["runs"] = 2e9 / static_cast<double>(s["configurations"].size());
+  EXPECT_EQ(e.rfind("runs: (or --runs) times the 9 configurations", 0), 0u) << e;
+  EXPECT_NE(e.find("at most 8e9 tasks"), std::string::npos) << e;
+  s["runs"] = 8e9 / static_cast<double>(s["configurations"].size());
   s["runs"] = std::floor(s["runs"].get<double>());
   EXPECT_EQ(error_of([&] { sweep_from_json(s, test::source_path("sweeps")); }), "NO ERROR");
 }

@@ -185,6 +185,13 @@ TEST(SimulationKeys, ControlPeriodBeyondTFinalAndDp5MaxStepGivingOver1e9StepsAre
   });
   EXPECT_EQ(e.rfind("simulation.control_period: must not exceed t_final", 0), 0u) << e;
   EXPECT_NO_THROW(build_scenario(test::with(base, {"simulation.t_final=1", "simulation.control_period=1"})));
+  // Within t_final, but 1e7 stored states per period (~4 GB): the reviewer's case.
+  e = error_of([&] {
+    build_scenario(test::with(base, {"simulation.t_final=1e4", "simulation.output_interval=1e4",
+                                     "simulation.control_period=1e4"}));
+  });
+  EXPECT_EQ(e.rfind("simulation.control_period: gives more than 1e5 steps of dt per control period", 0), 0u) << e;
+  EXPECT_NO_THROW(build_scenario(test::with(base, {"simulation.control_period=100"})));  // 1e5 steps of 1e-3
   e = error_of([&] {
     build_scenario(test::with(base, {"simulation.integrator=dp5", "simulation.max_step=5e-324"}));
   });
