@@ -65,13 +65,17 @@ struct HeadingMemo {
 };
 // The bits of psi = 0.0 with its exact cos and sin: a valid entry from the start.
 inline thread_local HeadingMemo heading_memo{0, CosSin{1.0, 0.0}};
+// The fill of the memo on a miss, shared by both entries below.
+[[gnu::always_inline]] inline CosSin heading_memo_fill(double psi, std::uint64_t bits) {
+  const SinCos sc = fast_sincos(psi);  // within ~1 ulp of cos, sin (core/fast_sincos.hpp)
+  heading_memo = HeadingMemo{bits, CosSin{sc.c, sc.s}};
+  return heading_memo.cs;
+}
 // The miss out of line: the ~50 instructions of fast_sincos once per stage,
 // while the hit stays a compare inlined into its callers (inlining the miss
 // too made virtual_law too large to be inlined into the controllers).
 [[gnu::noinline]] inline CosSin heading_cos_sin_miss(double psi, std::uint64_t bits) {
-  const SinCos sc = fast_sincos(psi);  // within ~1 ulp of cos, sin (core/fast_sincos.hpp)
-  heading_memo = HeadingMemo{bits, CosSin{sc.c, sc.s}};
-  return heading_memo.cs;
+  return heading_memo_fill(psi, bits);
 }
 }  // namespace detail
 
@@ -88,10 +92,7 @@ inline CosSin heading_cos_sin(double psi) {
 inline CosSin heading_cos_sin_inline_miss(double psi) {
   std::uint64_t bits;
   std::memcpy(&bits, &psi, sizeof bits);
-  if (bits != detail::heading_memo.bits) {
-    const SinCos sc = fast_sincos(psi);
-    detail::heading_memo = detail::HeadingMemo{bits, CosSin{sc.c, sc.s}};
-  }
+  if (bits != detail::heading_memo.bits) return detail::heading_memo_fill(psi, bits);
   return detail::heading_memo.cs;
 }
 
