@@ -40,7 +40,7 @@ void NftsmParams::validate(const std::string& path) const {
 }
 
 Nftsm::Nftsm(const NftsmParams& p, const ControllerContext& ctx)
-    : p_(p), model_(ctx.nominal), law_(p.guidance.applied_to(ctx.guidance)) {
+    : p_(p), model_(ctx.nominal), law_(p.guidance.applied_to(ctx.guidance)), yaw_k_(ctx.nominal) {
   surge_fast_exp_ = static_cast<double>(p_.g1) / p_.h1;
   surge_exp_ = static_cast<double>(p_.p1) / p_.q1;
   surge_reach_exp_ = 2.0 - surge_exp_;
@@ -69,10 +69,10 @@ Vec3 Nftsm::compute(double, const VesselState& x, const RefPoint& ref, const Dis
                        p_.lambda1 * sat(s1, p_.sat_delta) - dh.tau_d_hat[0];
 
   // Yaw: e = ve, e' = ve'; m22 m33 ve'' = b (tau_r + tau_dr) + h0.
-  const YawChannel y = yaw_channel(model_, x, w, dh, tau_u, p_.b_min);
+  const YawChannel y = yaw_channel(model_, yaw_k_, x, w, dh, tau_u, p_.b_min);
   const double s2 = ve + p_.ka2 * sig(ve, yaw_fast_exp_) + p_.kb2 * sig(y.ve_dot, yaw_exp_);
   const double fast2 = 1.0 + p_.ka2 * yaw_fast_exp_ * abs_pow(ve, yaw_fast_exp_ - 1.0);
-  const double h0 = yaw_h(y, model_, x, w, dh, w.alpha_u_dot, omega_rate(law_, x, ref, w, y.u_dot, y.v_dot));
+  const double h0 = yaw_h(y, model_, yaw_k_, x, w, dh, w.alpha_u_dot, omega_rate(law_, x, ref, w, y.u_dot, y.v_dot));
   const double h = h0 + m22 * m33 * yaw_reach_coef_ * fast2 * sig(y.ve_dot, yaw_reach_exp_);
   const double tau_r = -h / y.b - p_.lambda2 * sat(s2, p_.sat_delta) - dh.tau_d_hat[2];
 

@@ -38,6 +38,7 @@
 
 #include "controllers/controller.hpp"
 #include "controllers/virtual_control.hpp"
+#include "controllers/yaw_channel.hpp"
 
 namespace usv {
 
@@ -82,6 +83,7 @@ class Nftsm final : public Controller {
   NftsmParams p_;
   VesselParams model_;
   VirtualLawGains law_;
+  YawConstants yaw_k_;  // the model products of eq. 42 and the reciprocals of m11, m22
   // Fixed at construction: the fast exponent g/h, the surface exponent p/q, the
   // reaching exponent 2 - p/q and the reaching coefficient q/(kb p), per channel.
   double surge_fast_exp_, surge_exp_, surge_reach_exp_, surge_reach_coef_;

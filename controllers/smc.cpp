@@ -20,7 +20,7 @@ void SmcParams::validate(const std::string& path) const {
 }
 
 Smc::Smc(const SmcParams& p, const ControllerContext& ctx)
-    : p_(p), model_(ctx.nominal), law_(p.guidance.applied_to(ctx.guidance)), use_sat_(p.switching == "sat") {}
+    : p_(p), model_(ctx.nominal), law_(p.guidance.applied_to(ctx.guidance)), yaw_k_(ctx.nominal), use_sat_(p.switching == "sat") {}
 
 double Smc::switching(double s) const { return use_sat_ ? sat(s, p_.sat_delta) : sign(s); }
 
@@ -40,8 +40,8 @@ Vec3 Smc::compute(double, const VesselState& x, const RefPoint& ref, const Distu
                        dh.tau_d_hat[0];
 
   // Yaw: s2 = ve' + c2 ve, m22 m33 s2' = -b k2s sw(s2) (ideal observer).
-  const YawChannel y = yaw_channel(model_, x, w, dh, tau_u, p_.b_min);
-  const double h0 = yaw_h(y, model_, x, w, dh, w.alpha_u_dot, omega_rate(law_, x, ref, w, y.u_dot, y.v_dot));
+  const YawChannel y = yaw_channel(model_, yaw_k_, x, w, dh, tau_u, p_.b_min);
+  const double h0 = yaw_h(y, model_, yaw_k_, x, w, dh, w.alpha_u_dot, omega_rate(law_, x, ref, w, y.u_dot, y.v_dot));
   const double s2 = y.ve_dot + p_.c2 * ve;
   const double tau_r = -(h0 + m22 * m33 * p_.c2 * y.ve_dot) / y.b - p_.k2s * switching(s2) - dh.tau_d_hat[2];
 

@@ -35,6 +35,7 @@
 
 #include "controllers/controller.hpp"
 #include "controllers/virtual_control.hpp"
+#include "controllers/yaw_channel.hpp"
 
 namespace usv {
 
@@ -86,6 +87,7 @@ class Smc final : public Controller {
   SmcParams p_;
   VesselParams model_;
   VirtualLawGains law_;
+  YawConstants yaw_k_;  // the model products of eq. 42 and the reciprocals of m11, m22
   bool use_sat_;  // switching "sat"
 };
 

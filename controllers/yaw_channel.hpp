@@ -52,17 +52,12 @@ struct YawConstants {
 
 // Header-inline (as virtual_law is): every controller calls these once per RK
 // stage, and inlined into compute() their inputs stay in registers instead of
-// passing through a YawChannel in memory. The same expressions in the same
-// operation order as the former out-of-line definitions: bit-identical.
-// The model v' (eq. 3) of yaw_channel: it does not depend on tau_u, so a
-// controller may form it (and ve') before its surge law.
-inline double yaw_v_dot(const VesselParams& model, const VesselState& x, const DisturbanceEstimate& dh) {
-  return (-model.m11 * x.nu[0] * x.nu[2] - model.d22 * x.nu[1] + dh.tau_d_hat[1]) / model.m22;
-}
-
-// With the constants of the model (fourth hot-path round): v' and u' multiply
-// by the reciprocals of m22, m11 instead of dividing, within an ulp of the
-// quotients of the forms without them.
+// passing through a YawChannel in memory. v' and u' (eq. 3) multiply by the
+// reciprocals of m22, m11 held in YawConstants instead of dividing (fourth
+// hot-path round; since the fifth, every controller: within an ulp of the
+// quotients, tests/hot_path_test.cpp).
+// The model v' of yaw_channel: it does not depend on tau_u, so a controller may
+// form it (and ve') before its surge law.
 inline double yaw_v_dot(const VesselParams& model, const YawConstants& k, const VesselState& x,
                         const DisturbanceEstimate& dh) {
   return (-model.m11 * x.nu[0] * x.nu[2] - model.d22 * x.nu[1] + dh.tau_d_hat[1]) * k.inv_m22;
@@ -75,20 +70,6 @@ inline YawChannel yaw_channel(const VesselParams& model, const YawConstants& k, 
   YawChannel y;
   y.v_dot = yaw_v_dot(model, k, x, dh);                                    // eq. 3
   y.u_dot = (m22 * v * r - d11 * u + tau_u + dh.tau_d_hat[0]) * k.inv_m11;  // eq. 3
-  y.ve_dot = y.v_dot - w.alpha_v_dot;
-  y.b_raw = m22 * w.alpha_u - m11 * u;
-  y.b = guard_b(y.b_raw, b_min, y.guarded);
-  return y;
-}
-
-inline YawChannel yaw_channel(const VesselParams& model, const VesselState& x, const VirtualLaw& w,
-                              const DisturbanceEstimate& dh, double tau_u, double b_min) {
-  const double m11 = model.m11, m22 = model.m22;
-  const double d11 = model.d11;
-  const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
-  YawChannel y;
-  y.v_dot = yaw_v_dot(model, x, dh);                                      // eq. 3
-  y.u_dot = (m22 * v * r - d11 * u + tau_u + dh.tau_d_hat[0]) / m11;      // eq. 3
   y.ve_dot = y.v_dot - w.alpha_v_dot;
   y.b_raw = m22 * w.alpha_u - m11 * u;
   y.b = guard_b(y.b_raw, b_min, y.guarded);
@@ -109,10 +90,6 @@ inline double yaw_h(const YawChannel& y, const VesselParams& model, const YawCon
   return m22 * w.alpha_u * (k.m11_minus_m22 * u * v - d33 * r) + k.m22_m33 * (r * alpha_u_dot - omega_dot + bracket) -
          k.d22_m33 * y.v_dot - k.m11_m33 * y.u_dot * r + k.m11_d33 * u * r + k.m11_m22_minus_m11 * u * u * v +
          m33 * dh.tau_d_hat_dot[1];
-}
-inline double yaw_h(const YawChannel& y, const VesselParams& model, const VesselState& x, const VirtualLaw& w,
-                    const DisturbanceEstimate& dh, double alpha_u_dot, double omega_dot, double bracket = 0.0) {
-  return yaw_h(y, model, YawConstants(model), x, w, dh, alpha_u_dot, omega_dot, bracket);
 }
 
 }  // namespace usv
