@@ -26,7 +26,7 @@ void BinnNtsmParams::validate(const std::string& path) const {
 }
 
 BinnNtsm::BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::string type)
-    : p_(p), model_(ctx.nominal), type_(std::move(type)), law_(p.guidance.applied_to(ctx.guidance)) {
+    : VirtualLawController(p, ctx), type_(std::move(type)) {
   mode_ = p_.derivatives == "exact" ? DerivativeMode::exact
         : p_.derivatives == "filtered" ? DerivativeMode::filtered : DerivativeMode::binn;
   steady_init_ = p_.binn_init == "steady";
@@ -42,7 +42,6 @@ BinnNtsm::BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::s
   yaw_5_3_ = 3LL * p_.p2 == 5LL * p_.q2;
   yaw_reach_pow_ = Power(static_cast<int>(2LL * p_.q2 - p_.p2), p_.q2);
   m11_surge_reach_coef_ = model_.m11 * surge_reach_coef_;
-  yaw_k_ = YawConstants(model_);
   yaw_reach_coef_ = p_.eq42_coefficient == "paper" ? p_.beta2 * p_.q2 / p_.p2    // eq. 42 as printed
                                                    : p_.q2 / (p_.beta2 * p_.p2);  // docs/mathematics.md section 5
 }

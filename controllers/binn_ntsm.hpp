@@ -4,9 +4,7 @@
 
 #include <string>
 
-#include "controllers/controller.hpp"
-#include "controllers/virtual_control.hpp"
-#include "controllers/yaw_channel.hpp"
+#include "controllers/virtual_law_controller.hpp"
 #include "core/power.hpp"
 
 namespace usv {
@@ -47,7 +45,7 @@ struct BinnNtsmParams {
   void validate(const std::string& path) const;
 };
 
-class BinnNtsm final : public Controller {
+class BinnNtsm final : public VirtualLawController<BinnNtsmParams> {
  public:
   BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::string type = "binn_ntsm");
   int state_size() const override { return 3; }  // [integral of ue, Xu or Fu, Xv or Fv]
@@ -57,11 +55,8 @@ class BinnNtsm final : public Controller {
   Vec3 compute_stage(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                      const double* xc, double* xc_dot) const override;
   json to_json() const override;
-  const VirtualLawGains& virtual_law_gains() const override { return law_; }
-  std::vector<std::string> guidance_overrides() const override { return p_.guidance.keys(); }
   // Xu, Xv (BINN activities; Fu, Fv in filtered mode) and b before its guard.
   std::vector<std::string> extra_diagnostic_names() const override;
-  const BinnNtsmParams& params() const { return p_; }
   DerivativeMode mode() const { return mode_; }
 
  private:
@@ -70,10 +65,7 @@ class BinnNtsm final : public Controller {
   Vec3 law(const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& dh, const double* xc,
            double* xc_dot, ControlDiagnostics* diag) const;
 
-  BinnNtsmParams p_;
-  VesselParams model_;
   std::string type_;
-  VirtualLawGains law_;
   DerivativeMode mode_;
   bool steady_init_;  // binn_init "steady"
   // Fixed at construction: the powers p/q of the surfaces (eq. 27, 36) and 2 - p/q
@@ -84,7 +76,6 @@ class BinnNtsm final : public Controller {
   bool surge_5_3_, yaw_5_3_;  // p/q = 5/3 (the paper's): sig_pair_5_3, no dispatch on the forms
   double surge_reach_coef_, yaw_reach_coef_;
   double m11_surge_reach_coef_;  // m11 surge_reach_coef_ (the product eq. 31 formed per call)
-  YawConstants yaw_k_;           // the model products of eq. 42 and the reciprocals of m11, m22
 };
 
 }  // namespace usv

@@ -40,7 +40,7 @@ void NftsmParams::validate(const std::string& path) const {
 }
 
 Nftsm::Nftsm(const NftsmParams& p, const ControllerContext& ctx)
-    : p_(p), model_(ctx.nominal), law_(p.guidance.applied_to(ctx.guidance)), yaw_k_(ctx.nominal) {
+    : VirtualLawController(p, ctx) {
   surge_fast_exp_ = static_cast<double>(p_.g1) / p_.h1;
   surge_exp_ = static_cast<double>(p_.p1) / p_.q1;
   surge_reach_exp_ = 2.0 - surge_exp_;

@@ -36,9 +36,7 @@
 
 #include <string>
 
-#include "controllers/controller.hpp"
-#include "controllers/virtual_control.hpp"
-#include "controllers/yaw_channel.hpp"
+#include "controllers/virtual_law_controller.hpp"
 
 namespace usv {
 
@@ -66,7 +64,7 @@ struct NftsmParams {
   void validate(const std::string& path) const;
 };
 
-class Nftsm final : public Controller {
+class Nftsm final : public VirtualLawController<NftsmParams> {
  public:
   Nftsm(const NftsmParams& p, const ControllerContext& ctx);
   int state_size() const override { return 1; }  // [integral of ue]
@@ -74,16 +72,9 @@ class Nftsm final : public Controller {
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
   json to_json() const override;
-  const VirtualLawGains& virtual_law_gains() const override { return law_; }
-  std::vector<std::string> guidance_overrides() const override { return p_.guidance.keys(); }
   std::vector<std::string> extra_diagnostic_names() const override { return {"b"}; }  // before its guard
-  const NftsmParams& params() const { return p_; }
 
  private:
-  NftsmParams p_;
-  VesselParams model_;
-  VirtualLawGains law_;
-  YawConstants yaw_k_;  // the model products of eq. 42 and the reciprocals of m11, m22
   // Fixed at construction: the fast exponent g/h, the surface exponent p/q, the
   // reaching exponent 2 - p/q and the reaching coefficient q/(kb p), per channel.
   double surge_fast_exp_, surge_exp_, surge_reach_exp_, surge_reach_coef_;

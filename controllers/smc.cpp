@@ -20,7 +20,7 @@ void SmcParams::validate(const std::string& path) const {
 }
 
 Smc::Smc(const SmcParams& p, const ControllerContext& ctx)
-    : p_(p), model_(ctx.nominal), law_(p.guidance.applied_to(ctx.guidance)), yaw_k_(ctx.nominal), use_sat_(p.switching == "sat") {}
+    : VirtualLawController(p, ctx), use_sat_(p.switching == "sat") {}
 
 double Smc::switching(double s) const { return use_sat_ ? sat(s, p_.sat_delta) : sign(s); }
 

@@ -33,9 +33,7 @@
 
 #include <string>
 
-#include "controllers/controller.hpp"
-#include "controllers/virtual_control.hpp"
-#include "controllers/yaw_channel.hpp"
+#include "controllers/virtual_law_controller.hpp"
 
 namespace usv {
 
@@ -68,7 +66,7 @@ struct SmcParams {
   void validate(const std::string& path) const;
 };
 
-class Smc final : public Controller {
+class Smc final : public VirtualLawController<SmcParams> {
  public:
   Smc(const SmcParams& p, const ControllerContext& ctx);
   int state_size() const override { return 1; }  // [integral of ue]
@@ -76,18 +74,11 @@ class Smc final : public Controller {
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
   json to_json() const override;
-  const VirtualLawGains& virtual_law_gains() const override { return law_; }
-  std::vector<std::string> guidance_overrides() const override { return p_.guidance.keys(); }
   std::vector<std::string> extra_diagnostic_names() const override { return {"b"}; }  // before its guard
-  const SmcParams& params() const { return p_; }
   // sw(s): sign(s) or sat(s, sat_delta).
   double switching(double s) const;
 
  private:
-  SmcParams p_;
-  VesselParams model_;
-  VirtualLawGains law_;
-  YawConstants yaw_k_;  // the model products of eq. 42 and the reciprocals of m11, m22
   bool use_sat_;  // switching "sat"
 };
 
