@@ -2,11 +2,13 @@
 // where each task's row is, runs.csv and merged journals written in sorted
 // order from it, and the statistics loaded a few metric columns per pass.
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
@@ -25,12 +27,21 @@ namespace {
 
 // Reads the line at a byte offset of the files of an index, through one
 // window per file: rows in (nearly) file order cost one pread per window.
+// A window keeps its file open between refills, but at most max_open_ files
+// are open at once (a merge of thousands of shards would pass the usual limit
+// of 1024 descriptors, and rows in task order visit every shard in turn):
+// opening one more closes the one opened longest ago, whose window stays and
+// which is reopened at its next refill.
 class RowReader {
  public:
   explicit RowReader(const JournalIndex& idx) : idx_(idx), windows_(idx.files.size()) {
     // 1 MiB per file, less when many shards are merged at once (at least 64 KiB).
     window_ = std::clamp<std::size_t>((std::size_t{64} << 20) / std::max<std::size_t>(1, idx.files.size()),
                                       std::size_t{64} << 10, std::size_t{1} << 20);
+    // A quarter of the descriptor limit, the rest left to the process (8 to 256).
+    rlimit lim{};
+    const rlim_t soft = ::getrlimit(RLIMIT_NOFILE, &lim) == 0 ? lim.rlim_cur : 1024;
+    max_open_ = static_cast<std::size_t>(std::clamp<rlim_t>(soft / 4, 8, 256));
   }
   ~RowReader() {
     for (auto& w : windows_)
@@ -61,8 +72,15 @@ class RowReader {
   std::string_view refill(Window& w, std::size_t f, std::uint64_t off) {
     const std::string& path = idx_.files[f];
     if (w.fd < 0) {
+      if (open_.size() >= max_open_) {
+        Window& oldest = windows_[open_.front()];
+        open_.pop_front();
+        ::close(oldest.fd);
+        oldest.fd = -1;
+      }
       w.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
       if (w.fd < 0) throw_io_error("cannot open", path, errno);
+      open_.push_back(f);
     }
     w.start = off;
     for (std::size_t size = window_;; size *= 2) {  // a line longer than the window: a larger one
@@ -79,6 +97,8 @@ class RowReader {
   const JournalIndex& idx_;
   std::vector<Window> windows_;
   std::size_t window_;
+  std::size_t max_open_;
+  std::deque<std::size_t> open_;  // the files with an open descriptor, oldest first
 };
 
 }  // namespace

@@ -4,10 +4,13 @@
 // starting the figure script (core/process).
 #include "experiments/montecarlo.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string_view>
 #include <tuple>
 
@@ -172,12 +175,20 @@ MonteCarloResult merge_shards(const std::vector<std::string>& dirs, const std::s
   if (fs::exists(out + "/sweep.json") && !dirs.empty() &&
       load_json_file(out + "/sweep.json") != load_json_file(dirs[0] + "/sweep.json"))
     throw InputError("merge: --out " + out + " holds another sweep; choose a new folder");
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
-    std::error_code ec;
-    if (fs::exists(out) && fs::equivalent(out, dirs[i], ec))
+  // Folders compared by (device, inode): one stat each, for thousands of shards.
+  const auto identity = [](const std::string& d) -> std::optional<std::pair<dev_t, ino_t>> {
+    struct stat st {};
+    if (::stat(d.c_str(), &st) != 0) return std::nullopt;
+    return std::make_pair(st.st_dev, st.st_ino);
+  };
+  const auto out_id = identity(out);
+  std::set<std::pair<dev_t, ino_t>> seen;
+  for (const std::string& d : dirs) {
+    const auto id = identity(d);
+    if (!id) continue;  // a missing shard folder is named when its sweep.json is read
+    if (out_id && *id == *out_id)
       throw InputError("merge: --out " + out + " is one of the shard folders; choose a new folder");
-    for (std::size_t j = 0; j < i; ++j)
-      if (fs::equivalent(dirs[i], dirs[j], ec)) throw InputError("merge: shard folder " + dirs[i] + " is given twice");
+    if (!seen.insert(*id).second) throw InputError("merge: shard folder " + d + " is given twice");
   }
   MergedJournal m = read_shards(dirs);
   write_merged_journal(out, m);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "analysis/metric_schema.hpp"
@@ -156,10 +157,67 @@ TEST(MonteCarlo, ShardsMergeIntoTheSameFilesAsOneProcess) {
   EXPECT_EQ(montecarlo(o1).tasks_total, 6);
   montecarlo(o2);
   EXPECT_THROW(merge_shards({s1}, merged, false), InputError);  // one shard alone is incomplete
+  // A shard twice (under another spelling of its path), or --out one of the shards: refused.
+  const auto refusal = [&](const std::vector<std::string>& dirs, const std::string& out) {
+    try {
+      merge_shards(dirs, out, false);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(refusal({s1, s2, s1 + "/."}, merged).find("shard folder " + s1 + "/. is given twice"), std::string::npos);
+  EXPECT_NE(refusal({s1, s2}, s2 + "/.").find("is one of the shard folders"), std::string::npos);
+  EXPECT_FALSE(fs::exists(merged));
   const auto r = merge_shards({s2, s1}, merged, false);
   EXPECT_TRUE(r.finalized);
   for (const char* f : {"runs.csv", "summary.json", "summary.csv", "paired.json", "paired.csv", "sweep.json"})
     EXPECT_EQ(slurp(merged + "/" + f), slurp(full + "/" + f)) << f;
+}
+
+// Rows in task order visit every shard in turn: a merge of more shards than the
+// process may hold descriptors must still succeed (the row reader keeps a
+// quarter of the limit open and reopens the rest as their windows refill).
+// With the soft limit at 64, 80 shards open at once would fail (EMFILE).
+TEST(MonteCarlo, MergesMoreShardsThanTheProcessMayHoldOpenFiles) {
+  json s = load_json_file(test::source_path("sweeps/paper_straight_mc.json"));
+  constexpr int kShards = 80;
+  s["runs"] = kShards;
+  s["configurations"] = json::array({s["configurations"][0]});
+  json base = load_json_file(test::source_path("scenarios/paper_straight.json"));
+  base["simulation"]["t_final"] = 0.05;
+  s["base"] = base;
+  const std::string sweep = fresh_dir("many_sweepfile") + ".json";
+  std::ofstream(sweep) << s.dump(2);
+  const std::string full = fresh_dir("many_single"), merged = fresh_dir("many_merged");
+  montecarlo(options(sweep, full, 1));
+  std::vector<std::string> shards;
+  for (int k = 1; k <= kShards; ++k) {
+    shards.push_back(fresh_dir("many_sh" + std::to_string(k)));
+    auto o = options(sweep, shards.back(), 1);
+    o.shard_k = k;
+    o.shard_n = kShards;
+    ASSERT_EQ(montecarlo(o).tasks_done, 1);
+  }
+  rlimit before{};
+  ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &before), 0);
+  ASSERT_GE(before.rlim_max, rlim_t{64});
+  rlimit low = before;
+  low.rlim_cur = 64;
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &low), 0);
+  std::string error;
+  MonteCarloResult r;
+  try {
+    r = merge_shards(shards, merged, false);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &before), 0);
+  ASSERT_EQ(error, "");
+  EXPECT_TRUE(r.finalized);
+  for (const char* f : {"runs.csv", "summary.json", "summary.csv"})
+    EXPECT_EQ(slurp(merged + "/" + f), slurp(full + "/" + f)) << f;
+  for (const auto& d : shards) fs::remove_all(d);
 }
 
 // The documented derivation (sweep.hpp), written out here from its definition
