@@ -27,17 +27,21 @@ struct VirtualLawGains {
         cross(p.eq38_cross_gains == "paper" ? CrossGains::paper : CrossGains::corrected) {}
 };
 
+// No default member initialisers: virtual_law() writes every field, and a
+// VirtualLaw with them was cleared first by a 16-word `rep stos` in every
+// controller call (fifth hot-path round, 16 instructions and a microcoded
+// store loop per stage; the zeros were all overwritten).
 struct VirtualLaw {
-  double c = 1, s = 0;           // cos psi, sin psi
-  double xe = 0, ye = 0;         // eq. 8
-  double xe_dot = 0, ye_dot = 0; // eq. 9, from the measured state
-  double L = 0;                  // Lambda = sqrt(xe^2 + ye^2 + D)
-  double ax = 0, ay = 0;         // xd' - k1 xe / L, yd' - k2 ye / L
-  double ax_dot = 0, ay_dot = 0; // time derivatives of ax, ay (eq. 38 brackets)
-  double alpha_u = 0, alpha_v = 0;  // eq. 11
-  double omega = 0;              // eq. 38: cos(psi) ay' - sin(psi) ax'
-  double alpha_u_dot = 0;        // exact: r alpha_v + cos(psi) ax' + sin(psi) ay'
-  double alpha_v_dot = 0;        // exact: -r alpha_u + omega
+  double c, s;                // cos psi, sin psi
+  double xe, ye;              // eq. 8
+  double xe_dot, ye_dot;      // eq. 9, from the measured state
+  double L;                   // Lambda = sqrt(xe^2 + ye^2 + D)
+  double ax, ay;              // xd' - k1 xe / L, yd' - k2 ye / L
+  double ax_dot, ay_dot;      // time derivatives of ax, ay (eq. 38 brackets)
+  double alpha_u, alpha_v;    // eq. 11
+  double omega;               // eq. 38: cos(psi) ay' - sin(psi) ax'
+  double alpha_u_dot;         // exact: r alpha_v + cos(psi) ax' + sin(psi) ay'
+  double alpha_v_dot;         // exact: -r alpha_u + omega
 };
 
 // The brackets of eq. 38 as a template, so that the same expression gives omega
