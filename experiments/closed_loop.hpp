@@ -8,6 +8,10 @@
 #include <limits>
 #include <memory>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/sample.hpp"
 #include "experiments/scenario.hpp"
 
@@ -21,10 +25,23 @@ struct TimeInputs {
   Vec3 tau_d = Vec3::Zero();
 };
 
+// x[0..5] of an RK stage were just written as the packets [0,1] [2,3] [4,5]
+// (integrators/rk4.hpp): read as the same three packets, each forwarded from
+// its store, not as the compiler's [0,1] [2] [3,4] [5], whose [3,4] spans two
+// stores still in flight (core/fresh_load.hpp; fifth hot-path round).
 inline VesselState vessel_state(const StateVec& x) {
   VesselState s;
+#if defined(__SSE2__)
+  const double* p = x.data();
+  const __m128d a = _mm_loadu_pd(p), b = _mm_loadu_pd(p + 2), c = _mm_loadu_pd(p + 4);
+  _mm_storeu_pd(&s.eta[0], a);
+  _mm_store_sd(&s.eta[2], b);
+  _mm_storeh_pd(&s.nu[0], b);
+  _mm_storeu_pd(&s.nu[1], c);
+#else
   s.eta = x.segment<3>(0);
   s.nu = x.segment<3>(3);
+#endif
   return s;
 }
 

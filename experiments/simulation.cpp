@@ -84,7 +84,9 @@ class LoopModel : public OdeSystem {
 class ContinuousModel final : public LoopModel {
  public:
   using LoopModel::LoopModel;
-  void derivative(double t, const StateVec& x, StateVec& dx) const override {
+  // Always inlined into the RK4 step (Rk4Stepper::step_on calls it with the
+  // static type): GCC's size heuristics would otherwise keep one call per stage.
+  [[gnu::always_inline]] void derivative(double t, const StateVec& x, StateVec& dx) const override {
     loop_.derivative(inputs_.at(t), x, dx);
   }
   void node(double t, const StateVec& x, StateVec& f, StepInfo& info, Sample* rec, bool) override {

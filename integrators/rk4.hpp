@@ -8,6 +8,11 @@
 #include <type_traits>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "core/fresh_load.hpp"
 #include "core/types.hpp"
 #include "integrators/integrator.hpp"
 
@@ -45,22 +50,50 @@ void rk4_step_dynamic(F&& f, double t, double h, double t_end, const Vec& x, con
 // views of it may be declared aligned.
 static_assert(alignof(StateVec) >= 16, "StateVec storage is not 16-byte aligned");
 
-// The same step for a StateVec of length N, the vector updates on fixed-size
-// views: the same expressions, element by element in the same operation order
-// (bit-identical, tests/hot_path_test.cpp), without the run-time length checks
-// and loop counters of the dynamic-size form (the closed loop's 16 and 18
-// entries are 8 and 9 SSE2 packets). The views are declared 16-byte aligned
-// (see above): SSE2 arithmetic then reads an operand straight from memory
-// instead of an unaligned load first, 3 instructions fewer per packet of the
-// final update and 1 fewer per packet of each stage update.
+
+// The same step for a StateVec of length N (even), the vector updates in SSE2
+// packets: the same expressions, element by element in the same operation
+// order (bit-identical, tests/hot_path_test.cpp), without the run-time length
+// checks and loop counters of the dynamic-size form (the closed loop's 16 and
+// 18 entries are 8 and 9 packets). x and the workspace's stage state are read
+// as aligned packets (a StateVec is 16-byte aligned, see above; they were
+// written long before, or as packets); the stage derivative the update needs
+// next (k1 from the node, k2, k3, k4), written entry by entry, in halves
+// (fresh_load_pair, core/fresh_load.hpp; fifth hot-path round).
 template <int N, class F>
 void rk4_step_fixed(F&& f, double t, double h, double t_end, const StateVec& x, const StateVec& k1,
                     Rk4Workspace<StateVec>& w, StateVec& out) {
+  static_assert(N % 2 == 0, "rk4_step_fixed: N must be even (SSE2 packets)");
+  const double h2 = 0.5 * h;
+  const double tm = t + h2;
+#if defined(__SSE2__)
+  const double* xs = x.data();
+  double* tmp = w.tmp.data();
+  const double *a = k1.data(), *b = w.k2.data(), *c = w.k3.data(), *d = w.k4.data();
+  const auto stage = [&](double coef, const double* k) {  // tmp = x + coef k
+    const __m128d cv = _mm_set1_pd(coef);
+    for (int i = 0; i < N; i += 2)
+      _mm_store_pd(tmp + i, _mm_add_pd(_mm_load_pd(xs + i), _mm_mul_pd(cv, fresh_load_pair(k + i))));
+  };
+  stage(h2, a);
+  f(tm, w.tmp, w.k2);
+  stage(h2, b);
+  f(tm, w.tmp, w.k3);
+  stage(h, c);
+  f(t_end, w.tmp, w.k4);
+  // out = x + (h/6) (((k1 + 2 k2) + 2 k3) + k4), Eigen's order of the former expression.
+  const __m128d h6 = _mm_set1_pd(h / 6.0), two = _mm_set1_pd(2.0);
+  double* o = out.data();
+  for (int i = 0; i < N; i += 2) {
+    const __m128d sum = _mm_add_pd(
+        _mm_add_pd(_mm_add_pd(_mm_load_pd(a + i), _mm_mul_pd(two, _mm_load_pd(b + i))), _mm_mul_pd(two, _mm_load_pd(c + i))),
+        fresh_load_pair(d + i));
+    _mm_store_pd(o + i, _mm_add_pd(_mm_load_pd(xs + i), _mm_mul_pd(h6, sum)));
+  }
+#else
   using V = Eigen::Matrix<double, N, 1>;
   using In = Eigen::Map<const V, Eigen::Aligned16>;
   using Out = Eigen::Map<V, Eigen::Aligned16>;
-  const double h2 = 0.5 * h;
-  const double tm = t + h2;
   const In xs(x.data());
   Out tmp(w.tmp.data());
   tmp = xs + h2 * In(k1.data());
@@ -70,6 +103,7 @@ void rk4_step_fixed(F&& f, double t, double h, double t_end, const StateVec& x, 
   tmp = xs + h * In(w.k3.data());
   f(t_end, w.tmp, w.k4);
   Out(out.data()) = xs + (h / 6.0) * (In(k1.data()) + 2.0 * In(w.k2.data()) + 2.0 * In(w.k3.data()) + In(w.k4.data()));
+#endif
 }
 
 }  // namespace detail
@@ -142,7 +176,11 @@ class Rk4Stepper final : public Stepper {
   template <class System>
   Interval step_on(const System& f, const StateVec& f0) {
     const double t = time(n_), t1 = time(n_ + 1);
-    auto rhs = [&f](double ts, const StateVec& y, StateVec& dy) { f.derivative(ts, y, dy); };
+    // Inlined into each stage (the fifth round's packet loads left GCC's size
+    // heuristics one call per stage short of it).
+    auto rhs = [&f](double ts, const StateVec& y, StateVec& dy) __attribute__((always_inline)) {
+      f.derivative(ts, y, dy);
+    };
     // Into the other buffer: the step's start stays available without a copy.
     // The state buffers and the workspace have the length fixed_ since
     // initialise(), so only f0's length is checked here.

@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "core/fresh_load.hpp"
 #include "core/math.hpp"
 #include "core/types.hpp"
 #include "plants/vessel.hpp"
@@ -66,7 +67,8 @@ inline void f1_hat(const Model& m, const VesselState& x, double c, double s, con
 inline void tau_d_hat(const Model& m, double r, double c, double s, const double* xo,
                       const double z3_dot[3], bool paper_form, DisturbanceEstimate& est) {
   const double m11 = m.m11, m22 = m.m22, m33 = m.m33;
-  const double z3x = xo[6], z3y = xo[7], z3r = xo[8];
+  // z3^ (state entries 15, 16 in the loop) read entry by entry: core/fresh_load.hpp.
+  const double z3x = fresh_load(xo + 6), z3y = fresh_load(xo + 7), z3r = xo[8];
   const double jt0 = c * z3x + s * z3y, jt1 = -s * z3x + c * z3y;
   const double jt0_dot = r * (-s * z3x + c * z3y) + c * z3_dot[0] + s * z3_dot[1];
   const double jt1_dot = r * (-c * z3x - s * z3y) - s * z3_dot[0] + c * z3_dot[1];

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/fresh_load.hpp"
 #include "core/math.hpp"
 #include "observers/eso_common.hpp"
 
@@ -59,7 +60,7 @@ void Neso::evaluate(double, const VesselState& __restrict x, const double* __res
   bool all_linear = true;
 #pragma GCC unroll 3  // three channels: e1, g2chi2, z3_dot stay in registers
   for (int i = 0; i < 3; ++i) {
-    e1[i] = x.eta[i] - z[i];
+    e1[i] = x.eta[i] - fresh_load(z + i);  // z1^ entry by entry: core/fresh_load.hpp
     all_linear &= std::fabs(e1[i]) <= delta;
     g2chi2[i] = g2_lin2_[i] * e1[i];
     z3_dot[i] = g3_lin3_[i] * e1[i];  // eq. 17
@@ -69,7 +70,7 @@ void Neso::evaluate(double, const VesselState& __restrict x, const double* __res
   eso::f1_hat(m_, x, c, s, z, F1);  // eq. 16-17
   for (int i = 0; i < 3; ++i) {
     xo_dot[i] = z[3 + i] + p_.gamma1[i] * e1[i];
-    xo_dot[3 + i] = z[6 + i] + F1[i] + g2chi2[i];
+    xo_dot[3 + i] = fresh_load(z + 6 + i) + F1[i] + g2chi2[i];
     xo_dot[6 + i] = z3_dot[i];
   }
   eso::tau_d_hat(m_, x.nu[2], c, s, z, z3_dot, paper_form_, est);

@@ -42,6 +42,7 @@
 #include "controllers/controller.hpp"
 #include "controllers/virtual_control.hpp"
 #include "controllers/yaw_channel.hpp"
+#include "core/fresh_load.hpp"
 #include "core/math.hpp"
 #include "core/power.hpp"
 #include "disturbances/sinusoids.hpp"
@@ -574,6 +575,37 @@ TEST(HotPathRk4, FixedSizeUpdatesEqualTheDynamicSizeStepBitForBit) {
       rk4_step(test_rhs, t, h, y, k1, w1);
       for (int i = 0; i < n; ++i) ASSERT_TRUE(same_bits(y[i], plain[i])) << "n=" << n << " in place, entry " << i;
     }
+  }
+}
+
+// Fifth round: loads at the width of the stores (core/fresh_load.hpp) move the
+// same bits: vessel_state's three packets, fresh_load, fresh_load_pair, on
+// values of every class (signed zeros, subnormals, infinities, a NaN payload).
+TEST(HotPathFreshLoads, VesselStateAndFreshLoadsMoveTheBitsUnchanged) {
+  const double nan_payload = [] {
+    const std::uint64_t b = 0x7ff8000000000123ull;
+    double d;
+    std::memcpy(&d, &b, sizeof d);
+    return d;
+  }();
+  const double vals[] = {1.5, -0.0, 0.0, 4.9e-324, -std::numeric_limits<double>::infinity(), nan_payload,
+                         -2.5e300, 3.14159, 1e-310};
+  for (int shift = 0; shift < 9; ++shift) {
+    StateVec x(18);
+    for (int i = 0; i < 18; ++i) x[i] = vals[(i + shift) % 9];
+    const VesselState vs = vessel_state(x);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_TRUE(same_bits(vs.eta[i], x[i])) << "eta " << i << " shift " << shift;
+      ASSERT_TRUE(same_bits(vs.nu[i], x[3 + i])) << "nu " << i << " shift " << shift;
+    }
+    for (int i = 0; i < 18; ++i) ASSERT_TRUE(same_bits(fresh_load(x.data() + i), x[i])) << i;
+#if defined(__SSE2__)
+    for (int i = 0; i + 1 < 18; ++i) {
+      double pair[2];
+      _mm_storeu_pd(pair, fresh_load_pair(x.data() + i));
+      ASSERT_TRUE(same_bits(pair[0], x[i]) && same_bits(pair[1], x[i + 1])) << i;
+    }
+#endif
   }
 }
 
