@@ -74,7 +74,7 @@ Vec3 Nftsm::compute(double, const VesselState& x, const RefPoint& ref, const Dis
   const double fast2 = 1.0 + p_.ka2 * yaw_fast_exp_ * abs_pow(ve, yaw_fast_exp_ - 1.0);
   const double h0 = yaw_h(y, model_, yaw_k_, x, w, dh, w.alpha_u_dot, omega_rate(law_, x, ref, w, y.u_dot, y.v_dot));
   const double h = h0 + m22 * m33 * yaw_reach_coef_ * fast2 * sig(y.ve_dot, yaw_reach_exp_);
-  const double tau_r = -h / y.b - p_.lambda2 * sat(s2, p_.sat_delta) - dh.tau_d_hat[2];
+  const double tau_r = -h * y.inv_b - p_.lambda2 * sat(s2, p_.sat_delta) - dh.tau_d_hat[2];
 
   fill_diagnostics(diag, w, ue, ve, s1, s2, y.guarded);
   diag.extra[0] = y.b_raw;

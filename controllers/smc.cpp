@@ -43,7 +43,7 @@ Vec3 Smc::compute(double, const VesselState& x, const RefPoint& ref, const Distu
   const YawChannel y = yaw_channel(model_, yaw_k_, x, w, dh, tau_u, p_.b_min);
   const double h0 = yaw_h(y, model_, yaw_k_, x, w, dh, w.alpha_u_dot, omega_rate(law_, x, ref, w, y.u_dot, y.v_dot));
   const double s2 = y.ve_dot + p_.c2 * ve;
-  const double tau_r = -(h0 + m22 * m33 * p_.c2 * y.ve_dot) / y.b - p_.k2s * switching(s2) - dh.tau_d_hat[2];
+  const double tau_r = -(h0 + m22 * m33 * p_.c2 * y.ve_dot) * y.inv_b - p_.k2s * switching(s2) - dh.tau_d_hat[2];
 
   fill_diagnostics(diag, w, ue, ve, s1, s2, y.guarded);
   diag.extra[0] = y.b_raw;

@@ -27,6 +27,7 @@ struct YawChannel {
   double ve_dot = 0;            // ve' = v' - alpha_v' (exact alpha_v')
   double b_raw = 0;             // m22 alpha_u - m11 u
   double b = 0;                 // after the |b| >= b_min guard (guard_b)
+  double inv_b = 0;             // 1 / b: formed as soon as b is known, tau_r multiplies by it (fifth round)
   bool guarded = false;         // the guard changed b
 };
 
@@ -73,6 +74,10 @@ inline YawChannel yaw_channel(const VesselParams& model, const YawConstants& k, 
   y.ve_dot = y.v_dot - w.alpha_v_dot;
   y.b_raw = m22 * w.alpha_u - m11 * u;
   y.b = guard_b(y.b_raw, b_min, y.guarded);
+  // b depends only on the state and alpha_u, h on the surge law's output: the
+  // division runs beside the surge law instead of after h, on the critical
+  // path (within an ulp of h / b).
+  y.inv_b = 1.0 / y.b;
   return y;
 }
 

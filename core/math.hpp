@@ -27,6 +27,12 @@ inline double abs_pow(double x, double a) { return x == 0.0 ? (a == 0.0 ? 1.0 : 
 // eq. 32: sat(x) = clamp(x/delta, -1, 1).
 inline double sat(double x, double delta) { return std::clamp(x / delta, -1.0, 1.0); }
 
+// sat with the reciprocal of delta formed once (a multiplication instead of a
+// division on the critical path of the control law: fifth hot-path round):
+// within an ulp of sat(x, delta). inv_delta = 1/delta must be finite (delta
+// >= 2^-1024 or so; callers with a smaller delta keep sat).
+inline double sat_reciprocal(double x, double inv_delta) { return std::clamp(x * inv_delta, -1.0, 1.0); }
+
 // eq. 18: fal(e, a, delta) = sig^a(e) for |e| > delta, e / delta^(1-a) otherwise.
 inline double fal(double e, double a, double delta) {
   if (std::fabs(e) > delta) return sig(e, a);

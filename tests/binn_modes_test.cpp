@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "analysis/metrics.hpp"
 #include "controllers/binn_ntsm.hpp"
@@ -154,6 +155,38 @@ TEST(BinnModes, SteadyStartPutsTheNeuronsAtTheSteadyStateOfTheInitialInput) {
   EXPECT_EQ(x0[6], 0.0);
   EXPECT_EQ(x0[7], 0.0);
   EXPECT_EQ(x0[8], 0.0);
+}
+
+// The boundary layer by the reciprocal of sat_delta (fifth hot-path round):
+// within an ulp of eq. 32's quotient; for a subnormal sat_delta, whose
+// reciprocal is infinite, the quotient itself. Ground: sat(s1) at s1 = 0
+// (xi = 0, ue = 0 exactly: u set to alpha_u, which does not depend on u) is
+// 0, so tau_u is finite; 0 times an infinite reciprocal would be NaN.
+TEST(BinnModes, BoundaryLayerIsTheQuotientWithinAnUlpAndExactForASubnormalDelta) {
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> U(-3, 3);
+  for (double delta : {0.1, 0.3, 1.0, 7e-3, 1e-300}) {
+    for (int k = 0; k < 2000; ++k) {
+      const double x = U(gen) * delta;
+      const double q = sat(x, delta), r = sat_reciprocal(x, 1.0 / delta);
+      ASSERT_LE(std::fabs(q - r), 2.3e-16 * std::fabs(q)) << "x=" << x << " delta=" << delta;
+    }
+  }
+  const Scenario sc = build_scenario(test::with(test::paper_scenario("paper_straight"), {"controller.sat_delta=4.9e-324"}));
+  const auto* c = dynamic_cast<const BinnNtsm*>(sc.controller.get());
+  ASSERT_NE(c, nullptr);
+  VesselState x;
+  x.eta = {3.0, -2.0, 0.2};
+  const RefPoint ref = sc.reference->eval(5.0);
+  x.nu = {virtual_law(c->virtual_law_gains(), x, ref).alpha_u, 0.1, 0.01};
+  const DisturbanceEstimate est;
+  double xc[3] = {0.0, 0.5, 0.2}, xc_dot[3];
+  ControlDiagnostics d;
+  const Vec3 tau = c->compute(5.0, x, ref, est, xc, xc_dot, d);
+  ASSERT_EQ(d.ue, 0.0);
+  ASSERT_EQ(d.s1, 0.0);
+  EXPECT_TRUE(std::isfinite(tau[0])) << tau[0];
+  EXPECT_TRUE(std::isfinite(c->compute_stage(5.0, x, ref, est, xc, xc_dot)[0]));
 }
 
 }  // namespace
