@@ -107,8 +107,9 @@ Vec3 BinnNtsm::law(const VesselState& x, const RefPoint& ref, const DisturbanceE
                     : sig_pair(ue, surge_pow_, surge_reach_pow_);
   }
   const double s1 = xi + p_.beta1 * su.first;
-  const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - m11_surge_reach_coef_ * su.second -
-                       p_.lambda1 * boundary_layer(s1) - dh.tau_d_hat[0];
+  // The terms from the cube roots last (they arrive last; fifth hot-path round).
+  const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - dh.tau_d_hat[0] -
+                       m11_surge_reach_coef_ * su.second - p_.lambda1 * boundary_layer(s1);
 
   // Yaw, eq. 36-43 (omega' := Xv' unless exact).
   const YawChannel y = yaw_channel(model_, yaw_k_, x, w, dh, tau_u, p_.b_min);
@@ -117,7 +118,8 @@ Vec3 BinnNtsm::law(const VesselState& x, const RefPoint& ref, const DisturbanceE
   const double omega_dot = mode_ == DerivativeMode::exact ? omega_rate(law_, x, ref, w, y.u_dot, y.v_dot) : Xv_dot;
   const double h = yaw_h(y, model_, yaw_k_, x, w, dh, alpha_u_dot, omega_dot,
                          yaw_reach_coef_ * sy.second);  // eq. 42
-  const double tau_r = -h * y.inv_b - p_.lambda2 * boundary_layer(s2) - dh.tau_d_hat[2];  // eq. 43
+  // eq. 43, h's term (the latest) last.
+  const double tau_r = -p_.lambda2 * boundary_layer(s2) - dh.tau_d_hat[2] - h * y.inv_b;
 
   xc_dot[0] = ue;
   xc_dot[1] = Xu_dot;

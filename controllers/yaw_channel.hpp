@@ -70,7 +70,7 @@ inline YawChannel yaw_channel(const VesselParams& model, const YawConstants& k, 
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
   YawChannel y;
   y.v_dot = yaw_v_dot(model, k, x, dh);                                    // eq. 3
-  y.u_dot = (m22 * v * r - d11 * u + tau_u + dh.tau_d_hat[0]) * k.inv_m11;  // eq. 3
+  y.u_dot = (m22 * v * r - d11 * u + dh.tau_d_hat[0] + tau_u) * k.inv_m11;  // eq. 3, tau_u (the latest) last
   y.ve_dot = y.v_dot - w.alpha_v_dot;
   y.b_raw = m22 * w.alpha_u - m11 * u;
   y.b = guard_b(y.b_raw, b_min, y.guarded);
@@ -91,10 +91,12 @@ inline double yaw_h(const YawChannel& y, const VesselParams& model, const YawCon
   const double m22 = model.m22, m33 = model.m33;
   const double d33 = model.d33;
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
-  // One expression, in the operation order of eq. 42 (results stay bit-identical).
+  // The terms of eq. 42 with the u' term last (fifth hot-path round): u'
+  // depends on tau_u, the latest operand, and three additions after it lay
+  // on the critical path of tau_r (within rounding of eq. 42's order).
   return m22 * w.alpha_u * (k.m11_minus_m22 * u * v - d33 * r) + k.m22_m33 * (r * alpha_u_dot - omega_dot + bracket) -
-         k.d22_m33 * y.v_dot - k.m11_m33 * y.u_dot * r + k.m11_d33 * u * r + k.m11_m22_minus_m11 * u * u * v +
-         m33 * dh.tau_d_hat_dot[1];
+         k.d22_m33 * y.v_dot + k.m11_d33 * u * r + k.m11_m22_minus_m11 * u * u * v + m33 * dh.tau_d_hat_dot[1] -
+         k.m11_m33 * y.u_dot * r;
 }
 
 }  // namespace usv

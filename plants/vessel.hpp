@@ -93,9 +93,11 @@ class Vessel {
     eta_dot[2] = r;
     // M^-1 as the reciprocals formed at construction (fourth hot-path round:
     // a multiplication instead of a division, within an ulp of the quotient).
-    nu_dot[0] = (p_.m22 * v * r - p_.d11 * u + tau[0] + tau_d[0]) * inv_m11_;
+    // The input added last (fifth round): in the closed loop it is the latest
+    // operand, the end of the stage's dependency chain.
+    nu_dot[0] = (p_.m22 * v * r - p_.d11 * u + tau_d[0] + tau[0]) * inv_m11_;
     nu_dot[1] = (-p_.m11 * u * r - p_.d22 * v + tau_d[1]) * inv_m22_;
-    nu_dot[2] = ((p_.m11 - p_.m22) * u * v - p_.d33 * r + tau[2] + tau_d[2]) * inv_m33_;
+    nu_dot[2] = ((p_.m11 - p_.m22) * u * v - p_.d33 * r + tau_d[2] + tau[2]) * inv_m33_;
   }
 
   double kinetic_energy(const Vec3& nu) const {
