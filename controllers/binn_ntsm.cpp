@@ -18,7 +18,7 @@ void BinnNtsmParams::validate(const std::string& path) const {
   require_positive(path, "A1", A1); require_positive(path, "B1", B1); require_positive(path, "D1", D1);
   require_positive(path, "A2", A2); require_positive(path, "B2", B2); require_positive(path, "D2", D2);
   require_positive(path, "sat_delta", sat_delta);
-  require_positive(path, "b_min", b_min);
+  require_normal_positive(path, "b_min", b_min);  // 1 / b is formed (yaw_channel)
   require_positive(path, "T_f", T_f);
   require_one_of(path, "derivatives", derivatives, {"binn", "exact", "filtered"});
   require_one_of(path, "binn_init", binn_init, {"zero", "steady"});

@@ -36,7 +36,7 @@ void NftsmParams::validate(const std::string& path) const {
   require_positive(path, "lambda1", lambda1);
   require_positive(path, "lambda2", lambda2);
   require_positive(path, "sat_delta", sat_delta);
-  require_positive(path, "b_min", b_min);
+  require_normal_positive(path, "b_min", b_min);  // 1 / b is formed (yaw_channel)
 }
 
 Nftsm::Nftsm(const NftsmParams& p, const ControllerContext& ctx)

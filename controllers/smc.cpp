@@ -16,7 +16,7 @@ void SmcParams::validate(const std::string& path) const {
   require_positive(path, "k2s", k2s);
   require_one_of(path, "switching", switching, {"sign", "sat"});
   require_positive(path, "sat_delta", sat_delta);
-  require_positive(path, "b_min", b_min);
+  require_normal_positive(path, "b_min", b_min);  // 1 / b is formed (yaw_channel)
 }
 
 Smc::Smc(const SmcParams& p, const ControllerContext& ctx)

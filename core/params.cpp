@@ -1,6 +1,7 @@
 #include "core/params.hpp"
 
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <cstdlib>
 #include <charconv>
@@ -265,6 +266,13 @@ void fail_key(const std::string& path, const char* key, const std::string& what)
 
 void require_positive(const std::string& path, const char* key, double v) {
   if (!(v > 0)) fail_key(path, key, "must be > 0 (got " + format_number(v) + ")");
+}
+
+void require_normal_positive(const std::string& path, const char* key, double v) {
+  require_positive(path, key, v);
+  if (v < std::numeric_limits<double>::min())
+    fail_key(path, key, "must be >= 2.2250738585072014e-308, the smallest normal double (got " + format_number(v) +
+                            "): the control law divides by it");
 }
 
 void require_nonnegative(const std::string& path, const char* key, double v) {

@@ -136,6 +136,9 @@ json write_params(const P& p) {
 // Validation helpers: each throws InputError "<path.key>: <what> (got <value>)".
 [[noreturn]] void fail_key(const std::string& path, const char* key, const std::string& what);
 void require_positive(const std::string& path, const char* key, double v);
+// v >= the smallest normal double (2.2250738585072014e-308): a divisor whose
+// reciprocal the hot path forms once must have a finite one.
+void require_normal_positive(const std::string& path, const char* key, double v);
 void require_nonnegative(const std::string& path, const char* key, double v);
 void require_positive(const std::string& path, const char* key, const Vec3& v);
 void require_finite(const std::string& path, const char* key, double v);

@@ -202,6 +202,18 @@ TEST(SimulationKeys, ControlPeriodBeyondTFinalAndDp5MaxStepGivingOver1e9StepsAre
   EXPECT_NO_THROW(build_scenario(test::with(base, {"simulation.integrator=dp5", "simulation.max_step=1e-7"})));
 }
 
+TEST(ControllerKeys, SubnormalBMinIsRefusedNamingTheKeyForEveryController) {
+  // tau_r multiplies by 1/b (formed beside the surge law), |b| >= b_min: a
+  // subnormal b_min would make 1/b infinite and h = 0 give NaN.
+  const json base = test::paper_scenario("paper_straight");
+  for (const char* type : {"binn_ntsm", "smc", "nftsm"}) {
+    const std::string ty = std::string("controller.type=") + type;
+    const std::string e = error_of([&] { build_scenario(test::with(base, {ty, "controller.b_min=4.9e-324"})); });
+    EXPECT_EQ(e.rfind("controller.b_min: must be >= 2.2250738585072014e-308", 0), 0u) << type << ": " << e;
+    EXPECT_NO_THROW(build_scenario(test::with(base, {ty, "controller.b_min=2.2250738585072014e-308"}))) << type;
+  }
+}
+
 TEST(IntegerKeys, AWholeFloatUpTo1e9InMagnitudeIsTheSameIntegerAsItsIntegerSpelling) {
   // 1000000000 was accepted and 1e9 refused ("must be an integer, not 1e+09").
   for (const char* v : {"1e9", "1000000000.0", "1000000000"}) {
