@@ -38,10 +38,10 @@ class RowReader {
     // 1 MiB per file, less when many shards are merged at once (at least 64 KiB).
     window_ = std::clamp<std::size_t>((std::size_t{64} << 20) / std::max<std::size_t>(1, idx.files.size()),
                                       std::size_t{64} << 10, std::size_t{1} << 20);
-    // A quarter of the descriptor limit, the rest left to the process (8 to 256).
+    // A quarter of the descriptor limit, the rest left to the process (2 to 256).
     rlimit lim{};
     const rlim_t soft = ::getrlimit(RLIMIT_NOFILE, &lim) == 0 ? lim.rlim_cur : 1024;
-    max_open_ = static_cast<std::size_t>(std::clamp<rlim_t>(soft / 4, 8, 256));
+    max_open_ = static_cast<std::size_t>(std::clamp<rlim_t>(soft / 4, 2, 256));
   }
   ~RowReader() {
     for (auto& w : windows_)
@@ -116,7 +116,19 @@ JournalIndex index_journals(const std::vector<std::string>& files, const Sweep& 
         throw InputError(path + ":" + std::to_string(e.lineno) + ": run " + std::to_string(e.record.run) +
                          " does not belong to shard " + std::to_string(ts.shard.k) + "/" + std::to_string(ts.shard.n));
       const std::size_t slot = ts.slot(e.record.run, e.record.config);
-      if (idx.offsets[slot] != kNoRow) return;  // a repeated task: the first row counts
+      if (idx.offsets[slot] != kNoRow) {
+        // Repeated within one journal (a task redone on resume): the first row
+        // counts. In two journals (a merge of overlapping shards, or a shard
+        // copied twice, whose rows need not agree): refused.
+        if (idx.offsets[slot] < base) {
+          const auto it = std::upper_bound(idx.bases.begin(), idx.bases.end(), idx.offsets[slot]);
+          const std::string& first = idx.files[static_cast<std::size_t>(it - idx.bases.begin()) - 1];
+          throw InputError(path + ":" + std::to_string(e.lineno) + ": run " + std::to_string(e.record.run) +
+                           " of configuration " + s.configs[e.record.config].name + " is also in " + first +
+                           ": the shards overlap (merge each run from one shard only)");
+        }
+        return;
+      }
       idx.offsets[slot] = base + e.offset;
       idx.status[slot] = static_cast<std::int8_t>(e.record.status);
       ++idx.present;

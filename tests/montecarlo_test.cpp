@@ -168,6 +168,13 @@ TEST(MonteCarlo, ShardsMergeIntoTheSameFilesAsOneProcess) {
   };
   EXPECT_NE(refusal({s1, s2, s1 + "/."}, merged).find("shard folder " + s1 + "/. is given twice"), std::string::npos);
   EXPECT_NE(refusal({s1, s2}, s2 + "/.").find("is one of the shard folders"), std::string::npos);
+  // A copy of a shard in another folder (its rows could differ): the overlap is named.
+  const std::string s1copy = fresh_dir("sh1copy");
+  fs::copy(s1, s1copy, fs::copy_options::recursive);
+  const std::string overlap = refusal({s1, s2, s1copy}, merged);
+  EXPECT_NE(overlap.find(s1copy + "/runs.journal.csv:2: run 0 of configuration "), std::string::npos) << overlap;
+  EXPECT_NE(overlap.find("is also in " + s1 + "/runs.journal.csv: the shards overlap"), std::string::npos) << overlap;
+  fs::remove_all(s1copy);
   EXPECT_FALSE(fs::exists(merged));
   const auto r = merge_shards({s2, s1}, merged, false);
   EXPECT_TRUE(r.finalized);
