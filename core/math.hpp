@@ -29,8 +29,9 @@ inline double sat(double x, double delta) { return std::clamp(x / delta, -1.0, 1
 
 // sat with the reciprocal of delta formed once (a multiplication instead of a
 // division on the critical path of the control law: fifth hot-path round):
-// within an ulp of sat(x, delta). inv_delta = 1/delta must be finite (delta
-// >= 2^-1024 or so; callers with a smaller delta keep sat).
+// x fl(1/delta) rounds twice, so within 3u relative of sat(x, delta) (u =
+// 2^-53; tests/binn_modes_test.cpp). inv_delta = 1/delta must be finite
+// (delta >= 2^-1024; callers with a smaller delta keep sat).
 inline double sat_reciprocal(double x, double inv_delta) { return std::clamp(x * inv_delta, -1.0, 1.0); }
 
 // eq. 18: fal(e, a, delta) = sig^a(e) for |e| > delta, e / delta^(1-a) otherwise.

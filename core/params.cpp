@@ -271,8 +271,8 @@ void require_positive(const std::string& path, const char* key, double v) {
 void require_normal_positive(const std::string& path, const char* key, double v) {
   require_positive(path, key, v);
   if (v < std::numeric_limits<double>::min())
-    fail_key(path, key, "must be >= 2.2250738585072014e-308, the smallest normal double (got " + format_number(v) +
-                            "): the control law divides by it");
+    fail_key(path, key, "must be >= 2.2250738585072014e-308, the smallest normal double, so that its reciprocal is "
+                        "finite (got " + format_number(v) + ")");
 }
 
 void require_nonnegative(const std::string& path, const char* key, double v) {

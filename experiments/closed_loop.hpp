@@ -30,6 +30,7 @@ struct TimeInputs {
 // its store, not as the compiler's [0,1] [2] [3,4] [5], whose [3,4] spans two
 // stores still in flight (core/fresh_load.hpp; fifth hot-path round).
 inline VesselState vessel_state(const StateVec& x) {
+  eigen_assert(x.size() >= 6);
   VesselState s;
 #if defined(__SSE2__)
   const double* p = x.data();

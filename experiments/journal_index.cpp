@@ -3,6 +3,7 @@
 // order from it, and the statistics loaded a few metric columns per pass.
 #include <fcntl.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -68,6 +69,10 @@ class RowReader {
     int fd = -1;
     std::uint64_t start = 0;
     std::string data;
+    bool opened = false;  // opened before: dev, ino, size are the file's at that first open
+    dev_t dev = 0;
+    ino_t ino = 0;
+    off_t size = 0;
   };
   std::string_view refill(Window& w, std::size_t f, std::uint64_t off) {
     const std::string& path = idx_.files[f];
@@ -81,6 +86,19 @@ class RowReader {
       w.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
       if (w.fd < 0) throw_io_error("cannot open", path, errno);
       open_.push_back(f);
+      // A reopened journal must be the file first read (a journal only grows):
+      // one replaced or truncated meanwhile would put other bytes at the
+      // indexed offsets.
+      struct stat st {};
+      if (::fstat(w.fd, &st) != 0) throw_io_error("cannot stat", path, errno);
+      if (!w.opened) {
+        w.opened = true;
+        w.dev = st.st_dev;
+        w.ino = st.st_ino;
+        w.size = st.st_size;
+      } else if (st.st_dev != w.dev || st.st_ino != w.ino || st.st_size < w.size) {
+        throw IoError(path + ": replaced or truncated while the merge read it");
+      }
     }
     w.start = off;
     for (std::size_t size = window_;; size *= 2) {  // a line longer than the window: a larger one

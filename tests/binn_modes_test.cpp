@@ -158,7 +158,8 @@ TEST(BinnModes, SteadyStartPutsTheNeuronsAtTheSteadyStateOfTheInitialInput) {
 }
 
 // The boundary layer by the reciprocal of sat_delta (fifth hot-path round):
-// within an ulp of eq. 32's quotient; for a subnormal sat_delta, whose
+// fl(x fl(1/d)) is within (2u + u^2)|x/d| of x/d and fl(x/d) within u|x/d|,
+// so the two differ by at most 3u|x/d| <= 3u(1 + u)|q| (u = 2^-53); for a subnormal sat_delta, whose
 // reciprocal is infinite, the quotient itself. Ground: sat(s1) at s1 = 0
 // (xi = 0, ue = 0 exactly: u set to alpha_u, which does not depend on u) is
 // 0, so tau_u is finite; 0 times an infinite reciprocal would be NaN.
@@ -169,7 +170,8 @@ TEST(BinnModes, BoundaryLayerIsTheQuotientWithinAnUlpAndExactForASubnormalDelta)
     for (int k = 0; k < 2000; ++k) {
       const double x = U(gen) * delta;
       const double q = sat(x, delta), r = sat_reciprocal(x, 1.0 / delta);
-      ASSERT_LE(std::fabs(q - r), 2.3e-16 * std::fabs(q)) << "x=" << x << " delta=" << delta;
+      constexpr double u = 0x1p-53;
+      ASSERT_LE(std::fabs(q - r), 3 * u * (1 + u) * std::fabs(q)) << "x=" << x << " delta=" << delta;
     }
   }
   const Scenario sc = build_scenario(test::with(test::paper_scenario("paper_straight"), {"controller.sat_delta=4.9e-324"}));

@@ -29,6 +29,8 @@
 //  - experiments/state_checks.hpp: the SSE2 run-loop checks equal the scalar
 //    predicates (|x_i| <= lim for all i; allFinite) on NaN, inf, bounds, every
 //    length and every position of the offending entry.
+//  - Fifth round: vessel_state and core/fresh_load.hpp's loads at the width of
+//    the stores move the bits of every class of double unchanged.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -227,6 +227,61 @@ TEST(MonteCarlo, MergesMoreShardsThanTheProcessMayHoldOpenFiles) {
   for (const auto& d : shards) fs::remove_all(d);
 }
 
+std::size_t open_descriptors() {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+
+// The reopen path: under ulimit -n 12 the reader keeps 3 journals open; 4
+// shards of 1700 rows (~1.2 MB each, more than the 1 MiB window of a 4-file
+// merge) are visited in turn, so every shard is closed and reopened to refill
+// its window. The merge
+// equals one process's files, leaks no descriptor, and a failing merge (one
+// row missing) none either.
+TEST(MonteCarlo, MergeReopensClosedShardJournalsToRefillTheirWindows) {
+  json s = load_json_file(test::source_path("sweeps/paper_straight_mc.json"));
+  constexpr int kShards = 4;
+  s["runs"] = 1700 * kShards;
+  s["configurations"] = json::array({s["configurations"][0]});
+  json base = load_json_file(test::source_path("scenarios/paper_straight.json"));
+  base["simulation"]["t_final"] = 0.02;
+  s["base"] = base;
+  const std::string sweep = fresh_dir("reopen_sweepfile") + ".json";
+  std::ofstream(sweep) << s.dump(2);
+  const std::string full = fresh_dir("reopen_single"), merged = fresh_dir("reopen_merged");
+  montecarlo(options(sweep, full, 2));
+  std::vector<std::string> shards;
+  for (int k = 1; k <= kShards; ++k) {
+    shards.push_back(fresh_dir("reopen_sh" + std::to_string(k)));
+    auto o = options(sweep, shards.back(), 2);
+    o.shard_k = k;
+    o.shard_n = kShards;
+    montecarlo(o);
+    ASSERT_GT(fs::file_size(shards.back() + "/runs.journal.csv"), std::uintmax_t{1100000});
+  }
+  rlimit before{};
+  ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &before), 0);
+  rlimit low = before;
+  low.rlim_cur = 12;
+  const std::size_t fds = open_descriptors();
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &low), 0);
+  std::string error;
+  try {
+    merge_shards(shards, merged, false);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &before), 0);
+  ASSERT_EQ(error, "");
+  EXPECT_EQ(open_descriptors(), fds);
+  for (const char* f : {"runs.csv", "summary.json", "summary.csv"})
+    EXPECT_EQ(slurp(merged + "/" + f), slurp(full + "/" + f)) << f;
+  EXPECT_THROW(merge_shards({shards[0], shards[1], shards[2]}, fresh_dir("reopen_fail"), false), InputError);
+  EXPECT_EQ(open_descriptors(), fds);
+  for (const auto& d : shards) fs::remove_all(d);
+}
+
 // The documented derivation (sweep.hpp), written out here from its definition
 // and not from core/random.hpp: SplitMix64's finaliser, FNV-1a 64 of the
 // stream name, run_seed(m, i) = mix(mix(m + G) ^ mix((fnv("montecarlo-run") + i) G + C)).
