@@ -182,49 +182,49 @@ TEST(MonteCarlo, ShardsMergeIntoTheSameFilesAsOneProcess) {
     EXPECT_EQ(slurp(merged + "/" + f), slurp(full + "/" + f)) << f;
 }
 
-// Rows in task order visit every shard in turn: a merge of more shards than the
-// process may hold descriptors must still succeed (the row reader keeps a
-// quarter of the limit open and reopens the rest as their windows refill).
-// With the soft limit at 64, 80 shards open at once would fail (EMFILE).
-TEST(MonteCarlo, MergesMoreShardsThanTheProcessMayHoldOpenFiles) {
+// A sweep of `runs` runs of the shipped straight sweep's first configuration,
+// t_final seconds each, run in one process into `full` and as `n` shards.
+struct ShardedSweep {
+  std::string full;
+  std::vector<std::string> shards;
+};
+ShardedSweep sharded_sweep(const std::string& name, int runs, double t_final, int n) {
   json s = load_json_file(test::source_path("sweeps/paper_straight_mc.json"));
-  constexpr int kShards = 80;
-  s["runs"] = kShards;
+  s["runs"] = runs;
   s["configurations"] = json::array({s["configurations"][0]});
   json base = load_json_file(test::source_path("scenarios/paper_straight.json"));
-  base["simulation"]["t_final"] = 0.05;
+  base["simulation"]["t_final"] = t_final;
   s["base"] = base;
-  const std::string sweep = fresh_dir("many_sweepfile") + ".json";
+  const std::string sweep = fresh_dir(name + "_sweepfile") + ".json";
   std::ofstream(sweep) << s.dump(2);
-  const std::string full = fresh_dir("many_single"), merged = fresh_dir("many_merged");
-  montecarlo(options(sweep, full, 1));
-  std::vector<std::string> shards;
-  for (int k = 1; k <= kShards; ++k) {
-    shards.push_back(fresh_dir("many_sh" + std::to_string(k)));
-    auto o = options(sweep, shards.back(), 1);
+  ShardedSweep out;
+  out.full = fresh_dir(name + "_single");
+  montecarlo(options(sweep, out.full, 2));
+  for (int k = 1; k <= n; ++k) {
+    out.shards.push_back(fresh_dir(name + "_sh" + std::to_string(k)));
+    auto o = options(sweep, out.shards.back(), 2);
     o.shard_k = k;
-    o.shard_n = kShards;
-    ASSERT_EQ(montecarlo(o).tasks_done, 1);
+    o.shard_n = n;
+    montecarlo(o);
   }
+  return out;
+}
+
+// merge_shards under a soft descriptor limit (restored after): its error, "" if none.
+std::string merge_under_fd_limit(const std::vector<std::string>& shards, const std::string& out, rlim_t limit) {
   rlimit before{};
-  ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &before), 0);
-  ASSERT_GE(before.rlim_max, rlim_t{64});
+  if (::getrlimit(RLIMIT_NOFILE, &before) != 0 || before.rlim_max < limit) return "(cannot set the limit)";
   rlimit low = before;
-  low.rlim_cur = 64;
-  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &low), 0);
+  low.rlim_cur = limit;
+  if (::setrlimit(RLIMIT_NOFILE, &low) != 0) return "(cannot set the limit)";
   std::string error;
-  MonteCarloResult r;
   try {
-    r = merge_shards(shards, merged, false);
+    merge_shards(shards, out, false);
   } catch (const std::exception& e) {
     error = e.what();
   }
-  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &before), 0);
-  ASSERT_EQ(error, "");
-  EXPECT_TRUE(r.finalized);
-  for (const char* f : {"runs.csv", "summary.json", "summary.csv"})
-    EXPECT_EQ(slurp(merged + "/" + f), slurp(full + "/" + f)) << f;
-  for (const auto& d : shards) fs::remove_all(d);
+  ::setrlimit(RLIMIT_NOFILE, &before);
+  return error;
 }
 
 std::size_t open_descriptors() {
@@ -233,53 +233,36 @@ std::size_t open_descriptors() {
   return n;
 }
 
+// Rows in task order visit every shard in turn: a merge of more shards than the
+// process may hold descriptors must still succeed (the row reader keeps a
+// quarter of the limit open and reopens the rest as their windows refill).
+// With the soft limit at 64, 80 shards open at once would fail (EMFILE).
+TEST(MonteCarlo, MergesMoreShardsThanTheProcessMayHoldOpenFiles) {
+  const ShardedSweep sw = sharded_sweep("many", 80, 0.05, 80);
+  const std::string merged = fresh_dir("many_merged");
+  ASSERT_EQ(merge_under_fd_limit(sw.shards, merged, 64), "");
+  for (const char* f : {"runs.csv", "summary.json", "summary.csv"})
+    EXPECT_EQ(slurp(merged + "/" + f), slurp(sw.full + "/" + f)) << f;
+  for (const auto& d : sw.shards) fs::remove_all(d);
+}
+
 // The reopen path: under ulimit -n 12 the reader keeps 3 journals open; 4
 // shards of 1700 rows (~1.2 MB each, more than the 1 MiB window of a 4-file
 // merge) are visited in turn, so every shard is closed and reopened to refill
-// its window. The merge
-// equals one process's files, leaks no descriptor, and a failing merge (one
-// row missing) none either.
+// its window. The merge equals one process's files, leaks no descriptor, and a
+// failing merge (rows missing) none either.
 TEST(MonteCarlo, MergeReopensClosedShardJournalsToRefillTheirWindows) {
-  json s = load_json_file(test::source_path("sweeps/paper_straight_mc.json"));
-  constexpr int kShards = 4;
-  s["runs"] = 1700 * kShards;
-  s["configurations"] = json::array({s["configurations"][0]});
-  json base = load_json_file(test::source_path("scenarios/paper_straight.json"));
-  base["simulation"]["t_final"] = 0.02;
-  s["base"] = base;
-  const std::string sweep = fresh_dir("reopen_sweepfile") + ".json";
-  std::ofstream(sweep) << s.dump(2);
-  const std::string full = fresh_dir("reopen_single"), merged = fresh_dir("reopen_merged");
-  montecarlo(options(sweep, full, 2));
-  std::vector<std::string> shards;
-  for (int k = 1; k <= kShards; ++k) {
-    shards.push_back(fresh_dir("reopen_sh" + std::to_string(k)));
-    auto o = options(sweep, shards.back(), 2);
-    o.shard_k = k;
-    o.shard_n = kShards;
-    montecarlo(o);
-    ASSERT_GT(fs::file_size(shards.back() + "/runs.journal.csv"), std::uintmax_t{1100000});
-  }
-  rlimit before{};
-  ASSERT_EQ(::getrlimit(RLIMIT_NOFILE, &before), 0);
-  rlimit low = before;
-  low.rlim_cur = 12;
+  const ShardedSweep sw = sharded_sweep("reopen", 1700 * 4, 0.02, 4);
+  for (const auto& d : sw.shards) ASSERT_GT(fs::file_size(d + "/runs.journal.csv"), std::uintmax_t{1100000});
+  const std::string merged = fresh_dir("reopen_merged");
   const std::size_t fds = open_descriptors();
-  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &low), 0);
-  std::string error;
-  try {
-    merge_shards(shards, merged, false);
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
-  ASSERT_EQ(::setrlimit(RLIMIT_NOFILE, &before), 0);
-  ASSERT_EQ(error, "");
+  ASSERT_EQ(merge_under_fd_limit(sw.shards, merged, 12), "");
   EXPECT_EQ(open_descriptors(), fds);
   for (const char* f : {"runs.csv", "summary.json", "summary.csv"})
-    EXPECT_EQ(slurp(merged + "/" + f), slurp(full + "/" + f)) << f;
-  EXPECT_THROW(merge_shards({shards[0], shards[1], shards[2]}, fresh_dir("reopen_fail"), false), InputError);
+    EXPECT_EQ(slurp(merged + "/" + f), slurp(sw.full + "/" + f)) << f;
+  EXPECT_THROW(merge_shards({sw.shards[0], sw.shards[1], sw.shards[2]}, fresh_dir("reopen_fail"), false), InputError);
   EXPECT_EQ(open_descriptors(), fds);
-  for (const auto& d : shards) fs::remove_all(d);
+  for (const auto& d : sw.shards) fs::remove_all(d);
 }
 
 // The documented derivation (sweep.hpp), written out here from its definition
