@@ -42,8 +42,7 @@ BinnNtsm::BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::s
   yaw_5_3_ = 3LL * p_.p2 == 5LL * p_.q2;
   yaw_reach_pow_ = Power(static_cast<int>(2LL * p_.q2 - p_.p2), p_.q2);
   m11_surge_reach_coef_ = model_.m11 * surge_reach_coef_;
-  inv_sat_delta_ = 1.0 / p_.sat_delta;  // infinite only for a subnormal sat_delta below ~5.6e-309
-  sat_by_reciprocal_ = std::isfinite(inv_sat_delta_);
+  boundary_layer_ = BoundaryLayer(p_.sat_delta);
   yaw_reach_coef_ = p_.eq42_coefficient == "paper" ? p_.beta2 * p_.q2 / p_.p2    // eq. 42 as printed
                                                    : p_.q2 / (p_.beta2 * p_.p2);  // docs/mathematics.md section 5
 }
@@ -109,7 +108,7 @@ Vec3 BinnNtsm::law(const VesselState& x, const RefPoint& ref, const DisturbanceE
   const double s1 = xi + p_.beta1 * su.first;
   // The terms from the cube roots last (they arrive last; fifth hot-path round).
   const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - dh.tau_d_hat[0] -
-                       m11_surge_reach_coef_ * su.second - p_.lambda1 * boundary_layer(s1);
+                       m11_surge_reach_coef_ * su.second - p_.lambda1 * boundary_layer_(s1);
 
   // Yaw, eq. 36-43 (omega' := Xv' unless exact).
   const YawChannel y = yaw_channel(model_, yaw_k_, x, w, dh, tau_u, p_.b_min);
@@ -119,7 +118,7 @@ Vec3 BinnNtsm::law(const VesselState& x, const RefPoint& ref, const DisturbanceE
   const double h = yaw_h(y, model_, yaw_k_, x, w, dh, alpha_u_dot, omega_dot,
                          yaw_reach_coef_ * sy.second);  // eq. 42
   // eq. 43, h's term (the latest) last.
-  const double tau_r = -p_.lambda2 * boundary_layer(s2) - dh.tau_d_hat[2] - h * y.inv_b;
+  const double tau_r = -p_.lambda2 * boundary_layer_(s2) - dh.tau_d_hat[2] - h * y.inv_b;
 
   xc_dot[0] = ue;
   xc_dot[1] = Xu_dot;

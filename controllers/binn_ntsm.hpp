@@ -76,12 +76,7 @@ class BinnNtsm final : public VirtualLawController<BinnNtsmParams> {
   bool surge_5_3_, yaw_5_3_;  // p/q = 5/3 (the paper's): sig_pair_5_3, no dispatch on the forms
   double surge_reach_coef_, yaw_reach_coef_;
   double m11_surge_reach_coef_;  // m11 surge_reach_coef_ (the product eq. 31 formed per call)
-  double inv_sat_delta_;         // 1 / sat_delta
-  bool sat_by_reciprocal_;       // 1 / sat_delta is finite: boundary_layer multiplies
-  // sat(s, sat_delta) of eq. 32, by the reciprocal when it is finite (core/math.hpp).
-  double boundary_layer(double s) const {
-    return sat_by_reciprocal_ ? sat_reciprocal(s, inv_sat_delta_) : sat(s, p_.sat_delta);
-  }
+  BoundaryLayer boundary_layer_;  // sat(s, sat_delta) of eq. 32 (core/math.hpp)
 };
 
 }  // namespace usv

@@ -31,8 +31,22 @@ inline double sat(double x, double delta) { return std::clamp(x / delta, -1.0, 1
 // division on the critical path of the control law: fifth hot-path round):
 // x fl(1/delta) rounds twice, so within 3u relative of sat(x, delta) (u =
 // 2^-53; tests/binn_modes_test.cpp). inv_delta = 1/delta must be finite
-// (delta >= 2^-1024; callers with a smaller delta keep sat).
+// (delta >= 2^-1024); BoundaryLayer below chooses.
 inline double sat_reciprocal(double x, double inv_delta) { return std::clamp(x * inv_delta, -1.0, 1.0); }
+
+// sat(x, delta) of eq. 32 for a delta fixed at construction: by the
+// reciprocal when 1/delta is finite, by the quotient otherwise (a subnormal
+// delta below 2^-1024, where 0 times an infinite reciprocal would be NaN).
+class BoundaryLayer {
+ public:
+  explicit BoundaryLayer(double delta = 1.0)
+      : delta_(delta), inv_(1.0 / delta), by_reciprocal_(std::isfinite(inv_)) {}
+  double operator()(double x) const { return by_reciprocal_ ? sat_reciprocal(x, inv_) : sat(x, delta_); }
+
+ private:
+  double delta_, inv_;
+  bool by_reciprocal_;
+};
 
 // eq. 18: fal(e, a, delta) = sig^a(e) for |e| > delta, e / delta^(1-a) otherwise.
 inline double fal(double e, double a, double delta) {

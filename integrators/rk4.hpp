@@ -50,7 +50,6 @@ void rk4_step_dynamic(F&& f, double t, double h, double t_end, const Vec& x, con
 // views of it may be declared aligned.
 static_assert(alignof(StateVec) >= 16, "StateVec storage is not 16-byte aligned");
 
-
 // The same step for a StateVec of length N (even), the vector updates in SSE2
 // packets: the same expressions, element by element in the same operation
 // order (bit-identical, tests/hot_path_test.cpp), without the run-time length

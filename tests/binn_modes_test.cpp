@@ -174,6 +174,10 @@ TEST(BinnModes, BoundaryLayerIsTheQuotientWithinAnUlpAndExactForASubnormalDelta)
       ASSERT_LE(std::fabs(q - r), 3 * u * (1 + u) * std::fabs(q)) << "x=" << x << " delta=" << delta;
     }
   }
+  // BoundaryLayer: the reciprocal form where 1/delta is finite, the quotient where not.
+  EXPECT_EQ(BoundaryLayer(0.1)(0.037), sat_reciprocal(0.037, 1.0 / 0.1));
+  EXPECT_EQ(BoundaryLayer(4.9e-324)(0.0), 0.0);
+  EXPECT_EQ(BoundaryLayer(4.9e-324)(-1e-320), -1.0);
   const Scenario sc = build_scenario(test::with(test::paper_scenario("paper_straight"), {"controller.sat_delta=4.9e-324"}));
   const auto* c = dynamic_cast<const BinnNtsm*>(sc.controller.get());
   ASSERT_NE(c, nullptr);
