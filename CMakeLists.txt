@@ -56,15 +56,20 @@ endif()
 
 file(GLOB USV_LIB_SOURCES CONFIGURE_DEPENDS
   core/*.cpp plants/*.cpp references/*.cpp disturbances/*.cpp controllers/*.cpp
-  observers/*.cpp integrators/*.cpp experiments/*.cpp analysis/*.cpp)
+  observers/*.cpp integrators/*.cpp analysis/*.cpp
+  experiments/io/*.cpp experiments/exec/*.cpp experiments/sim/*.cpp experiments/run/*.cpp
+  experiments/sweep/*.cpp experiments/montecarlo/*.cpp experiments/tune/*.cpp
+  experiments/reproduce/*.cpp experiments/compare/*.cpp)
 add_library(usvbench_core STATIC ${USV_LIB_SOURCES})
 target_include_directories(usvbench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(usvbench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                       NLopt::nlopt OpenMP::OpenMP_CXX)
 target_compile_options(usvbench_core PRIVATE ${USV_WARNINGS})
-target_compile_definitions(usvbench_core PUBLIC
-  USVBENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-  USVBENCH_PYTHON="/usr/bin/python3")
+target_compile_definitions(usvbench_core PUBLIC USVBENCH_PYTHON="/usr/bin/python3")
+# The data folder of a build tree is its source tree (core/data_dir.cpp); only
+# that file depends on where the tree is checked out.
+set_source_files_properties(core/data_dir.cpp PROPERTIES
+  COMPILE_DEFINITIONS USVBENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # The command line: cli/main.cpp (main, dispatch, exit codes) and one cli/commands_*.cpp
 # per group of subcommands; usvbench and usvbench-mpi both compile all of them.
@@ -79,17 +84,17 @@ if(USVBENCH_BUILD_BENCHMARKS)
 endif()
 
 # usvbench-mpi: the same commands with Monte Carlo and tuning spread over the
-# ranks of an MPI job (experiments/mpi/). Built when MPI is found; the plain
+# ranks of an MPI job (experiments/exec/mpi/). Built when MPI is found; the plain
 # usvbench never links MPI.
 option(USVBENCH_MPI "Build usvbench-mpi when MPI is found" ON)
 if(USVBENCH_MPI)
   find_package(MPI COMPONENTS CXX QUIET)
 endif()
 if(MPI_CXX_FOUND)
-  add_library(usvbench_mpi STATIC experiments/mpi/mpi_distributor.cpp)
+  add_library(usvbench_mpi STATIC experiments/exec/mpi/mpi_distributor.cpp)
   target_link_libraries(usvbench_mpi PUBLIC usvbench_core MPI::MPI_CXX)
   target_compile_options(usvbench_mpi PRIVATE ${USV_WARNINGS})
-  add_executable(usvbench-mpi ${USV_CLI_SOURCES} experiments/mpi/mpi_main.cpp)
+  add_executable(usvbench-mpi ${USV_CLI_SOURCES} experiments/exec/mpi/mpi_main.cpp)
   target_compile_definitions(usvbench-mpi PRIVATE USVBENCH_CLI_MAIN=run_cli)
   target_link_libraries(usvbench-mpi PRIVATE usvbench_mpi CLI11::CLI11)
   target_compile_options(usvbench-mpi PRIVATE ${USV_WARNINGS})

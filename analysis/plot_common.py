@@ -10,7 +10,7 @@ import sys
 import threading
 import time
 
-# Exit statuses that usvbench turns into its warning (experiments/figures.cpp); the
+# Exit statuses that usvbench turns into its warning (experiments/io/figures.cpp); the
 # reason itself is the last line the script writes to stderr.
 EXIT_NO_MATPLOTLIB = 3  # matplotlib or numpy cannot be imported
 EXIT_IO = 4             # a result file cannot be read or a figure cannot be written (OSError)

@@ -1,6 +1,6 @@
 // The statistics of sweep_summary.hpp from columns instead of records: the
 // form a sweep too large to hold in memory is summarised in. The caller (the
-// Monte Carlo finalisation, experiments/journal.hpp) keeps one status byte per
+// Monte Carlo finalisation, experiments/montecarlo/journal.hpp) keeps one status byte per
 // (run, configuration) and loads the metrics a few at a time (one pass over the
 // journal per batch), each as one double per (run, configuration). The result
 // equals summarise_sweep() over the same records bit for bit: the same samples

@@ -14,11 +14,11 @@
 
 #include "analysis/report.hpp"
 #include "core/interrupt.hpp"
-#include "experiments/figures.hpp"
+#include "experiments/io/figures.hpp"
 #include "bench_build_info.hpp"
-#include "experiments/bench_claim.hpp"
-#include "experiments/output_dir.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/reproduce/bench_claim.hpp"
+#include "experiments/io/output_dir.hpp"
+#include "experiments/sim/scenario.hpp"
 
 
 namespace usv::bench {
@@ -116,7 +116,7 @@ int run_bench(const BenchOptions& opt) {
   dir.write_text("timing.csv", timing_csv(rows));
   std::string md = timing_md(rows, bj.value("context", json::object()));
   if (opt.filter.empty()) {
-    // The full run also evaluates the paper's computational claim (experiments/bench_claim.hpp).
+    // The full run also evaluates the paper's computational claim (experiments/reproduce/bench_claim.hpp).
     const ClaimResult c10 = evaluate_binn_cost_claim();
     dir.write_json("claim_c10.json", claims_json({c10}));
     md += "\n## Claim " + c10.id + ": " + c10.verdict + "\n\n" + c10.claim + ".\n\nMeasurement: " + c10.measurement +

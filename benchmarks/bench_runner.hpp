@@ -6,7 +6,7 @@
 //   timing.md    controller x observer tables (control update: median and min-max ns, share of a
 //                1 ms / 10 ms control period; derivative; RK4 step), whole runs, scaling, Monte Carlo
 //   figures/timing.png  grouped bars with min-max whiskers (analysis/plot_timing.py)
-//   claim_c10.json      without --filter only: the computational claim C10 (experiments/bench_claim.hpp)
+//   claim_c10.json      without --filter only: the computational claim C10 (experiments/reproduce/bench_claim.hpp)
 // Every file goes to a temporary name first and is renamed into place.
 #pragma once
 

@@ -6,8 +6,8 @@
 #include <memory>
 #include <mutex>
 
-#include "experiments/bench_states.hpp"
-#include "experiments/run.hpp"
+#include "experiments/reproduce/bench_states.hpp"
+#include "experiments/run/run.hpp"
 #include "integrators/rk4.hpp"
 
 namespace usv::bench {

@@ -9,13 +9,14 @@
 #include <cmath>
 #include <string>
 
-#include "experiments/closed_loop.hpp"
+#include "core/data_dir.hpp"
+#include "experiments/sim/closed_loop.hpp"
 #include "integrators/rk4.hpp"
 
 namespace {
 
 usv::json scenario(const std::string& name) {
-  return usv::load_json_file(std::string(USVBENCH_SOURCE_DIR) + "/scenarios/" + name + ".json");
+  return usv::load_json_file(usv::data_path("scenarios/" + name + ".json"));
 }
 
 // A state in the middle of the straight run, not a trivial one.

@@ -11,9 +11,10 @@
 
 #include <unistd.h>
 
+#include "core/data_dir.hpp"
 #include "benchmarks/bench_suite.hpp"
-#include "experiments/montecarlo.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/montecarlo/montecarlo.hpp"
+#include "experiments/sim/scenario.hpp"
 
 namespace usv::bench {
 
@@ -24,8 +25,8 @@ namespace fs = std::filesystem;
 void BM_MonteCarloShippedSweep(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const long runs = 16;
-  usv::json s = usv::load_json_file(std::string(USVBENCH_SOURCE_DIR) + "/sweeps/paper_straight_mc.json");
-  s["base"] = std::string(USVBENCH_SOURCE_DIR) + "/scenarios/paper_straight.json";
+  usv::json s = usv::load_json_file(usv::data_path("sweeps/paper_straight_mc.json"));
+  s["base"] = usv::data_path("scenarios/paper_straight.json");
   s["runs"] = runs;
   const std::string file = (fs::temp_directory_path() / ("usvbench_bench_sweep_" + std::to_string(::getpid()) + ".json")).string();
   std::ofstream(file) << s.dump();

@@ -7,19 +7,20 @@
 
 #include <string>
 
-#include "experiments/tune.hpp"
+#include "core/data_dir.hpp"
+#include "experiments/tune/tune.hpp"
 
 namespace {
 
 usv::TuneSpec spec(bool eight_draws) {
   usv::json j = {
-      {"base", std::string(USVBENCH_SOURCE_DIR) + "/scenarios/paper_straight.json"},
+      {"base", usv::data_path("scenarios/paper_straight.json")},
       {"parameters",
        {{{"key", "controller.lambda1"}, {"low", 1e2}, {"high", 1e8}, {"scale", "log"}},
         {{"key", "controller.lambda2"}, {"low", 1e2}, {"high", 1e9}, {"scale", "log"}}}},
       {"objective", {{"terms", {{{"metric", usv::metric_name(usv::Metric::itae)}, {"weight", 1.0}}, {{"metric", usv::metric_name(usv::Metric::effort_tau_u)}, {"weight", 0.1}}}}}}};
   if (eight_draws)
-    j["train"] = {{"sweep", std::string(USVBENCH_SOURCE_DIR) + "/sweeps/paper_straight_mc.json"}, {"seed", 5}, {"draws", 8}};
+    j["train"] = {{"sweep", usv::data_path("sweeps/paper_straight_mc.json")}, {"seed", 5}, {"draws", 8}};
   return usv::tune_from_json(j, ".", {"simulation.t_final=20"});
 }
 

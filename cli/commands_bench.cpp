@@ -4,7 +4,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
-#include "experiments/output_lock.hpp"
+#include "experiments/io/output_lock.hpp"
 #ifdef USVBENCH_HAVE_BENCHMARKS
 #include "benchmarks/bench_runner.hpp"
 #endif

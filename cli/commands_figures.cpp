@@ -1,13 +1,13 @@
 // usvbench figures DIR: draws again the figures of a result folder, e.g. after
-// matplotlib was missing or a Ctrl-C stopped the drawing (experiments/figures.hpp).
+// matplotlib was missing or a Ctrl-C stopped the drawing (experiments/io/figures.hpp).
 #include <cstdio>
 #include <string>
 
 #include "cli/commands.hpp"
 #include "core/interrupt.hpp"
 #include "core/params.hpp"
-#include "experiments/figures.hpp"
-#include "experiments/output_lock.hpp"
+#include "experiments/io/figures.hpp"
+#include "experiments/io/output_lock.hpp"
 
 namespace usv::cli {
 namespace {

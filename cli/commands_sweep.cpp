@@ -10,10 +10,10 @@
 #include "core/interrupt.hpp"
 #include "core/io.hpp"
 #include "core/params.hpp"
-#include "experiments/montecarlo.hpp"
-#include "experiments/output_lock.hpp"
-#include "experiments/progress.hpp"
-#include "experiments/task_distributor.hpp"
+#include "experiments/montecarlo/montecarlo.hpp"
+#include "experiments/io/output_lock.hpp"
+#include "experiments/io/progress.hpp"
+#include "experiments/exec/task_distributor.hpp"
 
 namespace usv::cli {
 namespace {

@@ -10,11 +10,11 @@
 #include "cli/commands.hpp"
 #include "core/io.hpp"
 #include "core/params.hpp"
-#include "experiments/compare.hpp"
-#include "experiments/output_lock.hpp"
-#include "experiments/progress.hpp"
-#include "experiments/task_distributor.hpp"
-#include "experiments/tune.hpp"
+#include "experiments/compare/compare.hpp"
+#include "experiments/io/output_lock.hpp"
+#include "experiments/io/progress.hpp"
+#include "experiments/exec/task_distributor.hpp"
+#include "experiments/tune/tune.hpp"
 
 namespace usv::cli {
 namespace {

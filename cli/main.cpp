@@ -12,12 +12,12 @@
 #include "core/interrupt.hpp"
 #include "core/io.hpp"
 #include "core/params.hpp"
-#include "experiments/output_lock.hpp"
-#include "experiments/progress.hpp"
+#include "experiments/io/output_lock.hpp"
+#include "experiments/io/progress.hpp"
 
 using namespace usv::cli;
 
-// usvbench-mpi compiles this file with the entry point renamed (experiments/mpi/mpi_main.cpp).
+// usvbench-mpi compiles this file with the entry point renamed (experiments/exec/mpi/mpi_main.cpp).
 #ifndef USVBENCH_CLI_MAIN
 #define USVBENCH_CLI_MAIN main
 #endif

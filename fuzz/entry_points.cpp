@@ -3,16 +3,17 @@
 #include <typeinfo>
 #include <vector>
 
+#include "core/data_dir.hpp"
 #include "core/json_file.hpp"
-#include "experiments/scenario.hpp"
-#include "experiments/sweep.hpp"
-#include "experiments/tune.hpp"
+#include "experiments/sim/scenario.hpp"
+#include "experiments/sweep/sweep.hpp"
+#include "experiments/tune/tune.hpp"
 
 namespace usv::fuzz {
 
 namespace {
 
-std::string source(const std::string& rel) { return std::string(USVBENCH_SOURCE_DIR) + "/" + rel; }
+std::string source(const std::string& rel) { return usv::data_path(rel); }
 
 // A valid scenario must survive resolved() -> build -> resolved() unchanged, and dump to valid JSON text.
 std::string check_valid(const json& j) {

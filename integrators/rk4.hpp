@@ -170,7 +170,7 @@ class Rk4Stepper final : public Stepper {
   };
   // step() with the system given to initialise() passed in with its static
   // type: for a final class its derivative calls are direct, not virtual
-  // (experiments/simulation.cpp, RK4 on the continuous loop), and no
+  // (experiments/sim/simulation.cpp, RK4 on the continuous loop), and no
   // StepResult (with its error string) is built.
   template <class System>
   Interval step_on(const System& f, const StateVec& f0) {

@@ -1,10 +1,11 @@
 include(GoogleTest)
 file(GLOB USV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 # The fuzzing entry points: fuzz_regressions_test.cpp replays fuzz/regressions/ through them.
-add_executable(usvbench_tests ${USV_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/fuzz/entry_points.cpp)
+add_executable(usvbench_tests ${USV_TEST_SOURCES} test_paths.cpp ${PROJECT_SOURCE_DIR}/fuzz/entry_points.cpp)
 target_link_libraries(usvbench_tests PRIVATE usvbench_core GTest::gtest_main)
 target_compile_options(usvbench_tests PRIVATE ${USV_WARNINGS})
-target_compile_definitions(usvbench_tests PRIVATE USVBENCH_BINARY="$<TARGET_FILE:usvbench>")
+# The paths of this tree, for tests/test_paths.cpp alone (test_paths.hpp).
+set(USV_TEST_PATHS USV_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" USV_TEST_BINARY="$<TARGET_FILE:usvbench>")
 add_dependencies(usvbench_tests usvbench)
 if(USVBENCH_BUILD_BENCHMARKS)
   # bench_*_test.cpp check the benchmark family and `usvbench bench`.
@@ -23,7 +24,8 @@ if(TARGET usvbench-mpi)
              COMMAND ${USV_MPIRUN} -n ${n} $<TARGET_FILE:mpi_distributor_check>)
     set_tests_properties(MpiDistributor.EveryTaskOnceAndOrderedGatherOn${n}Ranks PROPERTIES TIMEOUT 300)
   endforeach()
-  target_compile_definitions(usvbench_tests PRIVATE USVBENCH_MPI_BINARY="$<TARGET_FILE:usvbench-mpi>"
-                             USVBENCH_MPIRUN="${MPIEXEC_EXECUTABLE}")
+  target_compile_definitions(usvbench_tests PRIVATE USVBENCH_HAVE_MPI=1)
+  list(APPEND USV_TEST_PATHS USV_TEST_MPI_BINARY="$<TARGET_FILE:usvbench-mpi>" USV_TEST_MPIRUN="${MPIEXEC_EXECUTABLE}")
   add_dependencies(usvbench_tests usvbench-mpi)
 endif()
+set_source_files_properties(test_paths.cpp PROPERTIES COMPILE_DEFINITIONS "${USV_TEST_PATHS}")

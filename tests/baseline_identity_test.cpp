@@ -15,7 +15,7 @@
 #include "controllers/nftsm.hpp"
 #include "controllers/smc.hpp"
 #include "core/math.hpp"
-#include "experiments/closed_loop.hpp"
+#include "experiments/sim/closed_loop.hpp"
 #include "test_util.hpp"
 
 namespace usv {

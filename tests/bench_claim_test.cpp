@@ -1,11 +1,11 @@
-// Claim C10 (experiments/bench_claim.*): the verdict follows the numbers, and
+// Claim C10 (experiments/reproduce/bench_claim.*): the verdict follows the numbers, and
 // the measurement returns finite positive costs.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "experiments/bench_claim.hpp"
+#include "experiments/reproduce/bench_claim.hpp"
 
 namespace usv {
 namespace {

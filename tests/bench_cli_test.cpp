@@ -2,6 +2,7 @@
 // (a single control update, short minimum time) writes bench.json (Google
 // Benchmark's JSON with the extended context), timing.csv, timing.md and the
 // figure; a filter matching nothing exits 2 and writes nothing.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>

@@ -9,8 +9,8 @@
 #include "analysis/metrics.hpp"
 #include "controllers/binn_ntsm.hpp"
 #include "core/math.hpp"
-#include "experiments/closed_loop.hpp"
-#include "experiments/simulation.hpp"
+#include "experiments/sim/closed_loop.hpp"
+#include "experiments/sim/simulation.hpp"
 #include "test_util.hpp"
 
 namespace usv {

@@ -3,6 +3,7 @@
 // temporaries, and a small sweep file.
 #pragma once
 
+#include "test_paths.hpp"
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>

@@ -1,6 +1,7 @@
 // The batch-scheduler recipes of docs/cluster.md, executed literally: the Slurm
 // array script once per array index (set by hand, as Slurm would), then the
 // merge script, must give the same files as one `usvbench montecarlo` process.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <spawn.h>
@@ -10,7 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "experiments/scenario.hpp"
+#include "experiments/sim/scenario.hpp"
 #include "test_util.hpp"
 
 extern char** environ;

@@ -4,6 +4,7 @@
 // values of runs.csv); the held-out metrics are the tune's test draws at the
 // tuned gains; bad compare files exit 2 naming the key and write nothing; under
 // usvbench-mpi (2 ranks) the outputs equal one process's.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -34,7 +35,7 @@ class CompareTest : public test::TempDirTest {
  protected:
   int run(const std::vector<std::string>& args, int ranks = 0) {
     std::string launcher, binary = USVBENCH_BINARY;
-#ifdef USVBENCH_MPI_BINARY
+#ifdef USVBENCH_HAVE_MPI
     if (ranks > 0) {
       launcher = quote(USVBENCH_MPIRUN) + " --allow-run-as-root --oversubscribe -n " + std::to_string(ranks);
       binary = USVBENCH_MPI_BINARY;
@@ -190,7 +191,7 @@ TEST_F(CompareTest, BadCompareFilesExit2NamingTheKeyAndWriteNothing) {
   EXPECT_FALSE(fs::exists(root_ / "t"));
 }
 
-#ifdef USVBENCH_MPI_BINARY
+#ifdef USVBENCH_HAVE_MPI
 TEST_F(CompareTest, UnderMpiTheOutputsEqualOneProcess) {
   json j = tiny();
   j["optimizer"]["budget"] = 4;

@@ -12,9 +12,9 @@
 #include <cmath>
 #include <cstring>
 
-#include "experiments/closed_loop.hpp"
-#include "experiments/run.hpp"
-#include "experiments/simulation.hpp"
+#include "experiments/sim/closed_loop.hpp"
+#include "experiments/run/run.hpp"
+#include "experiments/sim/simulation.hpp"
 #include "test_util.hpp"
 
 namespace usv {

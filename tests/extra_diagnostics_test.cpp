@@ -12,8 +12,8 @@
 
 #include <unistd.h>
 
-#include "experiments/recorder.hpp"
-#include "experiments/run.hpp"
+#include "experiments/run/recorder.hpp"
+#include "experiments/run/run.hpp"
 #include "test_util.hpp"
 
 namespace usv {

@@ -1,4 +1,4 @@
-// Figures are an extra on top of complete results (experiments/figures.hpp):
+// Figures are an extra on top of complete results (experiments/io/figures.hpp):
 // `usvbench figures DIR` draws them again, a drawing that fails or is stopped
 // by Ctrl-C keeps the results and names the redraw command, and no temporary
 // or drawing process outlives usvbench. Also the one message form of numeric
@@ -11,7 +11,7 @@
 
 #include "cli_fixture.hpp"
 #include "cli_process.hpp"
-#include "experiments/figures.hpp"
+#include "experiments/io/figures.hpp"
 #include "test_util.hpp"
 
 namespace usv {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/scenario.hpp"
+#include "experiments/sim/scenario.hpp"
 #include "test_util.hpp"
 
 namespace usv {

@@ -26,7 +26,7 @@
 //    step bit for bit, and so do Rk4Stepper's steps (virtual or on the final
 //    system type) over a grid; SinusoidsDisturbance's term-by-term fallback (beyond its
 //    flat arrays) equals the channel sums.
-//  - experiments/state_checks.hpp: the SSE2 run-loop checks equal the scalar
+//  - experiments/sim/state_checks.hpp: the SSE2 run-loop checks equal the scalar
 //    predicates (|x_i| <= lim for all i; allFinite) on NaN, inf, bounds, every
 //    length and every position of the offending entry.
 //  - Fifth round: vessel_state and core/fresh_load.hpp's loads at the width of
@@ -48,9 +48,9 @@
 #include "core/math.hpp"
 #include "core/power.hpp"
 #include "disturbances/sinusoids.hpp"
-#include "experiments/bench_states.hpp"
-#include "experiments/closed_loop.hpp"
-#include "experiments/state_checks.hpp"
+#include "experiments/reproduce/bench_states.hpp"
+#include "experiments/sim/closed_loop.hpp"
+#include "experiments/sim/state_checks.hpp"
 #include "integrators/rk4.hpp"
 #include "observers/eso_common.hpp"
 #include "plants/vessel.hpp"

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "experiments/run.hpp"
-#include "experiments/simulation.hpp"
+#include "experiments/run/run.hpp"
+#include "experiments/sim/simulation.hpp"
 #include "integrators/integrator.hpp"
 #include "integrators/dormand_prince.hpp"
 #include "integrators/rk4.hpp"

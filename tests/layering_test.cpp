@@ -5,11 +5,22 @@
 //   (cli is the top: `usvbench bench` runs the benchmark family through
 //   benchmarks/bench_runner.hpp)
 //
+// experiments/ is split into rooms, layered the same way among themselves:
+//
+//   {sim, io, exec} < {run, sweep} < {montecarlo, tune, reproduce} < compare
+//
+// sim is the simulation kernel (scenario, closed loop, run loop): it needs
+// nothing of experiments/ and nothing above the plug-in folders and analysis.
+// io holds output folders, locks, journals, progress and figures; exec the
+// task pool, the task distributors and mpi/ (which counts as exec). Every
+// file of experiments/ lives in a room.
+//
 // A file may include headers from its own folder and from lower levels only;
-// folders on the same level may not include each other. experiments/mpi counts
-// as experiments. tests/ and fuzz/ sit above everything (they are not scanned,
-// and no source folder may include them). The checker is tested on synthetic
-// include lists first, then run over every .hpp/.cpp of the source folders.
+// folders on the same level may not include each other. tests/ and fuzz/ sit
+// above everything (they are not scanned, and no source folder may include
+// them). The checker is tested on synthetic include lists first, then run over
+// every .hpp/.cpp of the source folders.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,12 +37,28 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The source folders and their levels.
+// The source folders (and experiments' rooms) and their levels.
 const std::map<std::string, int>& levels() {
   static const std::map<std::string, int> l = {
-      {"core", 0},        {"plants", 1},    {"references", 1}, {"disturbances", 1},
-      {"integrators", 1}, {"controllers", 2}, {"observers", 2}, {"analysis", 3},
-      {"experiments", 4}, {"cli", 6},       {"benchmarks", 5},
+      {"core", 0},
+      {"plants", 10},
+      {"references", 10},
+      {"disturbances", 10},
+      {"integrators", 10},
+      {"controllers", 20},
+      {"observers", 20},
+      {"analysis", 30},
+      {"experiments/sim", 40},
+      {"experiments/io", 40},
+      {"experiments/exec", 40},
+      {"experiments/run", 41},
+      {"experiments/sweep", 41},
+      {"experiments/montecarlo", 42},
+      {"experiments/tune", 42},
+      {"experiments/reproduce", 42},
+      {"experiments/compare", 43},
+      {"benchmarks", 50},
+      {"cli", 60},
   };
   return l;
 }
@@ -42,12 +69,20 @@ const std::set<std::string>& top_folders() {
   return t;
 }
 
-// The layering folder of a path relative to the source root ("experiments/mpi/x.hpp"
-// -> "experiments"); empty when the first component is not a known folder.
+// The layering folder of a path relative to the source root
+// ("experiments/exec/mpi/x.hpp" -> "experiments/exec", "plants/vessel.hpp" ->
+// "plants"); "experiments" for a file of experiments/ outside every room;
+// empty when the first component is not a known folder.
 std::string folder_of(const std::string& rel) {
   const auto slash = rel.find('/');
   if (slash == std::string::npos) return "";
   const std::string first = rel.substr(0, slash);
+  if (first == "experiments") {
+    const auto next = rel.find('/', slash + 1);
+    if (next == std::string::npos) return first;
+    const std::string room = rel.substr(0, next);
+    return levels().count(room) ? room : first;
+  }
   if (levels().count(first) || top_folders().count(first)) return first;
   return "";
 }
@@ -62,11 +97,19 @@ struct Violation {
 std::vector<Violation> check_includes(const std::string& file, const std::vector<std::string>& includes) {
   std::vector<Violation> out;
   const std::string from = folder_of(file);
+  if (from == "experiments") {
+    out.push_back({file, "", "a file of experiments/ outside every room"});
+    return out;
+  }
   if (!levels().count(from)) return out;  // not a layered source file
   const int from_level = levels().at(from);
   for (const auto& inc : includes) {
     const std::string to = folder_of(inc);
     if (to.empty() || to == from) continue;
+    if (to == "experiments") {
+      out.push_back({file, inc, "experiments/ has no files outside its rooms"});
+      continue;
+    }
     if (top_folders().count(to)) {
       out.push_back({file, inc, from + " includes " + to + " (tests/fuzz are above every source folder)"});
       continue;
@@ -106,32 +149,59 @@ TEST(LayeringRule, LowerAndOwnFolderIncludesAreAllowed) {
   EXPECT_TRUE(check_includes("controllers/smc.cpp", {"controllers/smc.hpp", "plants/vessel.hpp", "core/math.hpp"})
                   .empty());
   EXPECT_TRUE(check_includes("observers/ideal.hpp", {"disturbances/disturbance.hpp"}).empty());
-  EXPECT_TRUE(check_includes("experiments/run.cpp", {"analysis/metrics.hpp", "integrators/rk4.hpp",
+  EXPECT_TRUE(check_includes("experiments/run/run.cpp", {"analysis/metrics.hpp", "integrators/rk4.hpp",
                                                      "controllers/controller.hpp", "observers/observer.hpp"})
                   .empty());
-  EXPECT_TRUE(check_includes("cli/main.cpp", {"experiments/run.hpp", "core/io.hpp"}).empty());
+  EXPECT_TRUE(check_includes("cli/main.cpp", {"experiments/run/run.hpp", "core/io.hpp"}).empty());
   EXPECT_TRUE(check_includes("benchmarks/bench_runner.cpp", {"bench_build_info.hpp"}).empty());
 }
 
-TEST(LayeringRule, MpiCountsAsExperiments) {
-  EXPECT_EQ(folder_of("experiments/mpi/mpi_distributor.hpp"), "experiments");
-  EXPECT_TRUE(check_includes("experiments/mpi/mpi_main.cpp", {"experiments/mpi/mpi_distributor.hpp",
-                                                              "experiments/task_distributor.hpp"})
+TEST(LayeringRule, MpiCountsAsExec) {
+  EXPECT_EQ(folder_of("experiments/exec/mpi/mpi_distributor.hpp"), "experiments/exec");
+  EXPECT_TRUE(check_includes("experiments/exec/mpi/mpi_main.cpp", {"experiments/exec/mpi/mpi_distributor.hpp",
+                                                                   "experiments/exec/task_distributor.hpp"})
                   .empty());
-  EXPECT_TRUE(check_includes("experiments/run.cpp", {"experiments/mpi/mpi_distributor.hpp"}).empty());
-  const auto v = check_includes("analysis/report.cpp", {"experiments/mpi/mpi_distributor.hpp"});
+  EXPECT_TRUE(check_includes("experiments/montecarlo/montecarlo.cpp", {"experiments/exec/mpi/mpi_distributor.hpp"})
+                  .empty());
+  const auto v = check_includes("analysis/report.cpp", {"experiments/exec/mpi/mpi_distributor.hpp"});
   ASSERT_EQ(v.size(), 1u);
-  EXPECT_EQ(v[0].include, "experiments/mpi/mpi_distributor.hpp");
+  EXPECT_EQ(v[0].include, "experiments/exec/mpi/mpi_distributor.hpp");
+}
+
+TEST(LayeringRule, RoomsOfExperimentsFormAChain) {
+  // Down the chain is allowed.
+  EXPECT_TRUE(check_includes("experiments/compare/compare.cpp",
+                             {"experiments/tune/tune.hpp", "experiments/montecarlo/journal.hpp",
+                              "experiments/reproduce/reproduce.hpp", "experiments/sweep/sweep.hpp",
+                              "experiments/run/run.hpp", "experiments/sim/scenario.hpp", "experiments/io/progress.hpp",
+                              "experiments/exec/task_pool.hpp", "analysis/metrics.hpp"})
+                  .empty());
+  EXPECT_TRUE(check_includes("experiments/run/run.cpp", {"experiments/sim/simulation.hpp", "experiments/io/output_dir.hpp"})
+                  .empty());
+  // The kernel needs nothing of experiments/: not io, not exec, not run.
+  EXPECT_EQ(check_includes("experiments/sim/simulation.cpp", {"experiments/io/progress.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/sim/closed_loop.cpp", {"experiments/exec/task_pool.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/sim/scenario.cpp", {"experiments/run/run.hpp"}).size(), 1u);
+  // Up the chain, or across one level, is not.
+  EXPECT_EQ(check_includes("experiments/sweep/sweep.cpp", {"experiments/run/run.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/tune/tune.cpp", {"experiments/montecarlo/montecarlo.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/tune/tune.cpp", {"experiments/compare/compare.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/io/figures.cpp", {"experiments/sim/scenario.hpp"}).size(), 1u);
+  // Every file lives in a room.
+  EXPECT_EQ(folder_of("experiments/loose.cpp"), "experiments");
+  EXPECT_EQ(folder_of("experiments/attic/x.cpp"), "experiments");
+  EXPECT_EQ(check_includes("experiments/loose.cpp", {}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/run/run.cpp", {"experiments/loose.hpp"}).size(), 1u);
 }
 
 TEST(LayeringRule, HigherFolderIncludesAreViolations) {
-  const auto v = check_includes("core/params.cpp", {"core/params.hpp", "experiments/scenario.hpp",
+  const auto v = check_includes("core/params.cpp", {"core/params.hpp", "experiments/sim/scenario.hpp",
                                                     "plants/vessel.hpp", "analysis/metrics.hpp"});
-  EXPECT_EQ(names(v), (std::vector<std::string>{"core/params.cpp -> experiments/scenario.hpp",
+  EXPECT_EQ(names(v), (std::vector<std::string>{"core/params.cpp -> experiments/sim/scenario.hpp",
                                                 "core/params.cpp -> plants/vessel.hpp",
                                                 "core/params.cpp -> analysis/metrics.hpp"}));
-  EXPECT_EQ(check_includes("analysis/metrics.cpp", {"experiments/closed_loop.hpp"}).size(), 1u);
-  EXPECT_EQ(check_includes("experiments/run.cpp", {"cli/x.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("analysis/metrics.cpp", {"experiments/sim/closed_loop.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/run/run.cpp", {"cli/x.hpp"}).size(), 1u);
   EXPECT_EQ(check_includes("plants/vessel.cpp", {"controllers/controller.hpp"}).size(), 1u);
 }
 
@@ -148,7 +218,7 @@ TEST(LayeringRule, CliIsAboveBenchmarks) {
 }
 
 TEST(LayeringRule, TestsAndFuzzAreAboveEverything) {
-  EXPECT_EQ(check_includes("experiments/run.cpp", {"tests/test_util.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/run/run.cpp", {"tests/test_util.hpp"}).size(), 1u);
   EXPECT_EQ(check_includes("cli/main.cpp", {"fuzz/entry_points.hpp"}).size(), 1u);
   EXPECT_TRUE(check_includes("tests/x_test.cpp", {"cli/anything.hpp", "fuzz/entry_points.hpp"}).empty());
 }
@@ -176,8 +246,12 @@ const std::set<std::string>& pending() {
 std::vector<std::string> source_files() {
   const fs::path root(USVBENCH_SOURCE_DIR);
   std::vector<std::string> out;
+  std::set<std::string> tops;  // "experiments" once for all its rooms, so loose files are seen too
   for (const auto& [folder, level] : levels()) {
     (void)level;
+    tops.insert(folder.substr(0, folder.find('/')));
+  }
+  for (const auto& folder : tops) {
     if (!fs::is_directory(root / folder)) continue;
     for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
       const auto ext = e.path().extension().string();
@@ -197,7 +271,7 @@ TEST(Layering, EverySourceFolderIsScanned) {
     (void)level;
     EXPECT_TRUE(folders.count(folder)) << "no .hpp/.cpp found under " << folder << "/";
   }
-  EXPECT_TRUE(std::count(files.begin(), files.end(), "experiments/mpi/mpi_distributor.hpp"));
+  EXPECT_TRUE(std::count(files.begin(), files.end(), "experiments/exec/mpi/mpi_distributor.hpp"));
 }
 
 TEST(Layering, NoFileIncludesAHigherOrSameLevelFolder) {

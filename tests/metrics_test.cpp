@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "analysis/metrics.hpp"
-#include "experiments/run.hpp"
-#include "experiments/simulation.hpp"
+#include "experiments/run/run.hpp"
+#include "experiments/sim/simulation.hpp"
 #include "test_util.hpp"
 
 namespace usv {

@@ -13,9 +13,9 @@
 #include <unistd.h>
 
 #include "analysis/metric_schema.hpp"
-#include "experiments/montecarlo.hpp"
-#include "experiments/run_engine.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/montecarlo/montecarlo.hpp"
+#include "experiments/exec/task_pool.hpp"
+#include "experiments/sim/scenario.hpp"
 #include "test_util.hpp"
 
 namespace usv {

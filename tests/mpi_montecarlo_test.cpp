@@ -1,9 +1,10 @@
 // usvbench-mpi montecarlo under mpirun: the same bytes as one usvbench process
 // at 1, 2 and 3 ranks; a rank killed mid-sweep ends the job with a message, and
 // --resume (with 2 ranks, or with plain usvbench) completes it to the same bytes.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
-#ifdef USVBENCH_MPI_BINARY
+#ifdef USVBENCH_HAVE_MPI
 
 #include <signal.h>
 #include <spawn.h>
@@ -18,7 +19,7 @@
 #include <fstream>
 #include <thread>
 
-#include "experiments/scenario.hpp"
+#include "experiments/sim/scenario.hpp"
 #include "test_util.hpp"
 
 extern char** environ;
@@ -152,4 +153,4 @@ TEST(MpiMonteCarlo, AKilledRankEndsTheJobAndResumeCompletesItToTheSameBytes) {
 }  // namespace
 }  // namespace usv
 
-#endif  // USVBENCH_MPI_BINARY
+#endif  // USVBENCH_HAVE_MPI

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "experiments/closed_loop.hpp"
-#include "experiments/simulation.hpp"
+#include "experiments/sim/closed_loop.hpp"
+#include "experiments/sim/simulation.hpp"
 #include "observers/ideal.hpp"
 #include "observers/neso.hpp"
 #include "test_util.hpp"

@@ -23,7 +23,7 @@
 #include <complex>
 #include <cstdio>
 
-#include "experiments/simulation.hpp"
+#include "experiments/sim/simulation.hpp"
 #include "test_util.hpp"
 
 namespace usv {

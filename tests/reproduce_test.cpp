@@ -10,9 +10,9 @@
 #include <unistd.h>
 
 #include "analysis/claims.hpp"
-#include "experiments/claim_robustness.hpp"
-#include "experiments/reproduce.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/reproduce/claim_robustness.hpp"
+#include "experiments/reproduce/reproduce.hpp"
+#include "experiments/sim/scenario.hpp"
 #include "test_util.hpp"
 
 namespace usv {

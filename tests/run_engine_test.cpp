@@ -10,8 +10,8 @@
 #include <unistd.h>
 
 #include "core/process.hpp"
-#include "experiments/journal.hpp"
-#include "experiments/run_engine.hpp"
+#include "experiments/montecarlo/journal.hpp"
+#include "experiments/exec/task_pool.hpp"
 #include "test_util.hpp"
 
 namespace usv {

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "experiments/simulation.hpp"
+#include "experiments/sim/simulation.hpp"
 #include "test_util.hpp"
 
 namespace usv {

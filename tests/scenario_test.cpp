@@ -1,12 +1,12 @@
-// experiments/scenario.*: the paper scenarios run to the end, the resolved
+// experiments/sim/scenario.*: the paper scenarios run to the end, the resolved
 // scenario is a fixed point that reproduces the run bit for bit, and --set
 // overrides (apply_overrides) reach the code.
 #include <gtest/gtest.h>
 
 #include <cstring>
 
-#include "experiments/run.hpp"
-#include "experiments/simulation.hpp"
+#include "experiments/run/run.hpp"
+#include "experiments/sim/simulation.hpp"
 #include "test_util.hpp"
 
 namespace usv {

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "experiments/reproduce.hpp"
-#include "experiments/scenario.hpp"
-#include "experiments/sweep.hpp"
+#include "experiments/reproduce/reproduce.hpp"
+#include "experiments/sim/scenario.hpp"
+#include "experiments/sweep/sweep.hpp"
 #include "test_util.hpp"
 
 namespace usv {

@@ -9,7 +9,7 @@
 
 #include "controllers/binn_ntsm.hpp"
 #include "core/math.hpp"
-#include "experiments/closed_loop.hpp"
+#include "experiments/sim/closed_loop.hpp"
 #include "test_util.hpp"
 
 namespace usv {

@@ -4,6 +4,7 @@
 // equals the sorted rows; the tasks to run numbered from the done bitmap equal
 // the list they replace; and finalising a large journal in a child process
 // stays within a per-row bound far below what holding the rows would take.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -22,8 +23,8 @@
 
 #include "analysis/sweep_columns.hpp"
 #include "analysis/sweep_summary.hpp"
-#include "experiments/journal.hpp"
-#include "experiments/sweep.hpp"
+#include "experiments/montecarlo/journal.hpp"
+#include "experiments/sweep/sweep.hpp"
 #include "test_util.hpp"
 
 extern char** environ;

@@ -4,6 +4,7 @@
 // captures its exit code, stdout and stderr.
 #pragma once
 
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>

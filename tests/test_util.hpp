@@ -1,13 +1,14 @@
 // Shared helpers for the test suite.
 #pragma once
 
+#include "test_paths.hpp"
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "experiments/scenario.hpp"
+#include "experiments/sim/scenario.hpp"
 
 namespace usv::test {
 

@@ -3,9 +3,10 @@
 // plain `usvbench tune` apart from the wall-time column and the same best.json
 // bytes; only rank 0 writes; a job stopped after 11 evaluations at 2 ranks and
 // resumed at 3 ends where an uninterrupted run ends.
+#include "test_paths.hpp"
 #include <gtest/gtest.h>
 
-#ifdef USVBENCH_MPI_BINARY
+#ifdef USVBENCH_HAVE_MPI
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -112,4 +113,4 @@ TEST_F(TuneMpiTest, StoppedAtTwoRanksAndResumedAtThreeEndsLikeAnUninterruptedRun
 }  // namespace
 }  // namespace usv
 
-#endif  // USVBENCH_MPI_BINARY
+#endif  // USVBENCH_HAVE_MPI

@@ -9,7 +9,7 @@
 #include <set>
 
 #include "core/params.hpp"
-#include "experiments/tune_optimizer.hpp"
+#include "experiments/tune/optimizer.hpp"
 
 namespace usv {
 namespace {

@@ -15,9 +15,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "experiments/run.hpp"
-#include "experiments/scenario.hpp"
-#include "experiments/tune.hpp"
+#include "experiments/run/run.hpp"
+#include "experiments/sim/scenario.hpp"
+#include "experiments/tune/tune.hpp"
 #include "temp_dir_test.hpp"
 #include "test_util.hpp"
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "experiments/closed_loop.hpp"
-#include "experiments/simulation.hpp"
+#include "experiments/sim/closed_loop.hpp"
+#include "experiments/sim/simulation.hpp"
 #include "integrators/rk4.hpp"
 #include "test_util.hpp"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/mpi/mpi_distributor.hpp"
+#include "experiments/exec/mpi/mpi_distributor.hpp"
 
 int main(int argc, char** argv) {
   int provided = 0;

@@ -1,0 +1,58 @@
+#include "experiments/io/result_kind.hpp"
+
+#include <filesystem>
+
+#include "core/params.hpp"
+
+namespace usv {
+
+namespace fs = std::filesystem;
+
+namespace {
+bool has(const std::string& dir, const char* name) {
+  std::error_code ec;
+  return fs::exists(fs::path(dir) / name, ec);
+}
+}  // namespace
+
+const char* result_kind_name(ResultKind k) {
+  switch (k) {
+    case ResultKind::simulate: return "simulate";
+    case ResultKind::reproduction: return "reproduce";
+    case ResultKind::montecarlo: return "montecarlo";
+    case ResultKind::tune: return "tune";
+    case ResultKind::compare: return "compare";
+    case ResultKind::bench: return "bench";
+  }
+  return "";
+}
+
+std::optional<ResultKind> result_kind_of(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return std::nullopt;
+  if (has(dir, "claims.json") && has(dir, "runs")) return ResultKind::reproduction;
+  if (has(dir, "sweep.json") && has(dir, "runs.csv")) return ResultKind::montecarlo;
+  if (has(dir, "compare.json")) return ResultKind::compare;
+  if (has(dir, "history.csv") && has(dir, "best.json")) return ResultKind::tune;
+  if (has(dir, "bench.json") && has(dir, "timing.csv")) return ResultKind::bench;
+  if (has(dir, "metrics.json") && has(dir, "scenario.json")) return ResultKind::simulate;
+  return std::nullopt;
+}
+
+ResultKind detect_result_kind(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError("figures: " + dir + " is not a folder");
+  if (const auto k = result_kind_of(dir)) return *k;
+  throw InputError("figures: " + dir +
+                   " holds no finished results of reproduce, montecarlo, merge, tune, compare or bench "
+                   "(none of claims.json, runs.csv, compare.json, history.csv, timing.csv)");
+}
+
+void refuse_other_results(const std::string& dir, ResultKind mine) {
+  const auto k = result_kind_of(dir);
+  if (k && *k != mine)
+    throw InputError("--out: " + dir + " holds the results of `usvbench " + result_kind_name(*k) +
+                     "`; choose another folder (they would be mixed and partly overwritten)");
+}
+
+}  // namespace usv

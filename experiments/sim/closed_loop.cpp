@@ -1,0 +1,133 @@
+#include "experiments/sim/closed_loop.hpp"
+
+#include <cmath>
+
+namespace usv {
+
+ClosedLoop::ClosedLoop(const Scenario& s)
+    : s_(s), vessel_(s.vessel), nc_(s.controller->state_size()), no_(s.observer->state_size()),
+      n_(6 + nc_ + no_) {}
+
+StateVec ClosedLoop::initial_state() const {
+  StateVec x = StateVec::Zero(n_);
+  VesselState x0;
+  x0.eta = s_.initial.eta;
+  x0.nu = s_.initial.nu;
+  x.segment<3>(0) = x0.eta;
+  x.segment<3>(3) = x0.nu;
+  s_.controller->init_state(x0, s_.reference->eval(0.0), x.data() + 6);
+  s_.observer->init_state(x0, x.data() + 6 + nc_);
+  return x;
+}
+
+TimeInputs ClosedLoop::time_inputs(double t) const {
+  TimeInputs in;
+  time_inputs(t, in);
+  return in;
+}
+
+void ClosedLoop::time_inputs(double t, TimeInputs& out) const {
+  out.t = t;
+  out.ref = s_.reference->eval(t);
+  out.tau_d = s_.disturbance->eval(t);
+}
+
+Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
+  TimeInputs in;  // the disturbance only for the record: the control law never reads it
+  in.t = t;
+  in.ref = s_.reference->eval(t);
+  if (rec) in.tau_d = s_.disturbance->eval(t);
+  return control(in, x, dx, rec, info);
+}
+
+Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
+  return control_impl(in, x, dx, rec, info);
+}
+
+// control() and plant_derivative() as always-inline bodies: a node evaluates
+// both (node_derivative) without two more call frames per step (fourth
+// hot-path round), the public functions are these bodies.
+[[gnu::always_inline]] inline Vec3 ClosedLoop::control_impl(const TimeInputs& in, const StateVec& x, StateVec& dx,
+                                                           Sample* rec, StepInfo* info) const {
+  const double t = in.t;
+  const VesselState vs = vessel_state(x);
+  const RefPoint& ref = in.ref;
+  DisturbanceEstimate est;
+  const double* xo = x.data() + 6 + nc_;
+  double* xo_dot = dx.data() + 6 + nc_;
+  s_.observer->evaluate(t, vs, xo, est, xo_dot);
+  // Recorded: the diagnostics straight into the record, from a fresh one (a
+  // controller writes only its own extras). Otherwise into a per-thread
+  // scratch record (stage_diagnostics()): a node reads only ue, ve, s1, s2
+  // and b_guarded, which every controller writes (s1, s2 zeroed first all the same).
+  if (rec) rec->diag = ControlDiagnostics{};
+  ControlDiagnostics& diag = rec ? rec->diag : stage_diagnostics();
+  if (!rec) diag.s1 = diag.s2 = 0;  // checked below: not a value left by another run on this thread
+  const Vec3 tau_cmd = s_.controller->compute(t, vs, ref, est, x.data() + 6, dx.data() + 6, diag);
+  const Vec3 tau = vessel_.apply_limits(tau_cmd);
+  s_.observer->add_input(vs, tau, xo, xo_dot);
+  if (info) {
+    info->t = t;
+    const double xe = vs.eta[0] - ref.xd, ye = vs.eta[1] - ref.yd;
+    info->ep = std::sqrt(xe * xe + ye * ye);
+    info->ue = diag.ue;
+    info->ve = diag.ve;
+    info->tau = tau;
+    info->tau_d_hat = est.tau_d_hat;
+    info->saturated = vessel_.saturated(tau_cmd);
+    info->b_guarded = diag.b_guarded;
+    info->command_finite = tau_cmd.allFinite();
+    // A surface can overflow while sat() keeps the command finite (|ue|^(p1/q1) for a huge p1/q1).
+    info->surfaces_finite = std::isfinite(diag.s1) && std::isfinite(diag.s2);
+  }
+  if (rec) {
+    rec->t = t;
+    rec->x = vs;
+    rec->ref = ref;
+    rec->tau = tau;
+    rec->tau_cmd = tau_cmd;
+    rec->tau_d = in.tau_d;
+    rec->tau_d_hat = est.tau_d_hat;
+    rec->saturated = vessel_.saturated(tau_cmd);
+    rec->has_state_estimate = s_.observer->state_estimate(vs, xo, rec->eta_hat, rec->nu_hat);
+  }
+  return tau;
+}
+
+void ClosedLoop::plant_derivative(double t, const StateVec& x, const Vec3& tau, StateVec& dx, StepInfo* info) const {
+  TimeInputs in;  // the plant reads the disturbance only
+  in.t = t;
+  in.tau_d = s_.disturbance->eval(t);
+  plant_derivative(in, x, tau, dx, info);
+}
+
+void ClosedLoop::plant_derivative(const TimeInputs& in, const StateVec& x, const Vec3& tau, StateVec& dx,
+                                  StepInfo* info) const {
+  plant_impl(in, x, tau, dx, info);
+}
+
+[[gnu::always_inline]] inline void ClosedLoop::plant_impl(const TimeInputs& in, const StateVec& x, const Vec3& tau,
+                                                         StateVec& dx, StepInfo* info) const {
+  const VesselState vs = vessel_state(x);
+  const Vec3& tau_d = in.tau_d;
+  Vec3 eta_dot, nu_dot;
+  vessel_.derivative(vs, tau, tau_d, eta_dot, nu_dot);
+  dx.segment<3>(0) = eta_dot;
+  dx.segment<3>(3) = nu_dot;
+  if (info) {
+    info->tau_d = tau_d;
+    info->tau_d_lumped = lumped_disturbance(s_.nominal, vessel_.params(), vs.nu, nu_dot, tau_d);
+  }
+}
+
+void ClosedLoop::derivative(double t, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
+  derivative(time_inputs(t), x, dx, rec, info);
+}
+
+void ClosedLoop::node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec,
+                                 StepInfo* info) const {
+  const Vec3 tau = control_impl(in, x, dx, rec, info);
+  plant_impl(in, x, tau, dx, info);
+}
+
+}  // namespace usv

@@ -1,0 +1,171 @@
+// The closed loop as one ODE: the simulator stacks [vessel | controller |
+// observer] into one state vector so that one integrator advances all of it
+// (as Simulink does). Immutable; derivative() allocates nothing.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <memory>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "core/sample.hpp"
+#include "experiments/sim/scenario.hpp"
+
+namespace usv {
+
+// What the closed loop reads from time alone: the reference and the true
+// disturbance at t.
+struct TimeInputs {
+  double t = std::numeric_limits<double>::quiet_NaN();
+  RefPoint ref;
+  Vec3 tau_d = Vec3::Zero();
+};
+
+// x[0..5] of an RK stage were just written as the packets [0,1] [2,3] [4,5]
+// (integrators/rk4.hpp): read as the same three packets, each forwarded from
+// its store, not as the compiler's [0,1] [2] [3,4] [5], whose [3,4] spans two
+// stores still in flight (core/fresh_load.hpp; fifth hot-path round).
+inline VesselState vessel_state(const StateVec& x) {
+  eigen_assert(x.size() >= 6);
+  VesselState s;
+#if defined(__SSE2__)
+  const double* p = x.data();
+  const __m128d a = _mm_loadu_pd(p), b = _mm_loadu_pd(p + 2), c = _mm_loadu_pd(p + 4);
+  _mm_storeu_pd(&s.eta[0], a);
+  _mm_store_sd(&s.eta[2], b);
+  _mm_storeh_pd(&s.nu[0], b);
+  _mm_storeu_pd(&s.nu[1], c);
+#else
+  s.eta = x.segment<3>(0);
+  s.nu = x.segment<3>(3);
+#endif
+  return s;
+}
+
+class ClosedLoop {
+ public:
+  explicit ClosedLoop(const Scenario& s);
+  int size() const { return n_; }
+  int controller_offset() const { return 6; }
+  int observer_offset() const { return 6 + nc_; }
+  StateVec initial_state() const;
+
+  // Continuous-time closed loop: controller and observer evaluated in every stage.
+  // `rec`, when given, receives the outputs at (t, x); `info` the light node
+  // record (per-step checks and what the metrics accumulate).
+  void derivative(double t, const StateVec& x, StateVec& dx, Sample* rec = nullptr, StepInfo* info = nullptr) const;
+  // The same with the time inputs given (in = time_inputs(t), e.g. from a TimeInputCache).
+  void derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec = nullptr,
+                  StepInfo* info = nullptr) const {
+    if (rec || info) {
+      node_derivative(in, x, dx, rec, info);
+    } else {
+      stage_derivative(in, x, dx);
+    }
+  }
+  TimeInputs time_inputs(double t) const;
+  void time_inputs(double t, TimeInputs& out) const;  // the same, written into `out`
+
+  // Sampled-data pieces: the controller/observer evaluated at a sample instant
+  // (their state derivatives written into dx), and the vessel alone under a held input.
+  Vec3 control(double t, const StateVec& x, StateVec& dx, Sample* rec = nullptr, StepInfo* info = nullptr) const;
+  // With the time inputs given: reads in.ref, and in.tau_d for `rec` only.
+  Vec3 control(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec = nullptr,
+               StepInfo* info = nullptr) const;
+  // With `info`, also fills its tau_d and tau_d_lumped (from the nu' computed here).
+  void plant_derivative(double t, const StateVec& x, const Vec3& tau_applied, StateVec& dx,
+                        StepInfo* info = nullptr) const;
+  void plant_derivative(const TimeInputs& in, const StateVec& x, const Vec3& tau_applied, StateVec& dx,
+                        StepInfo* info = nullptr) const;  // reads in.tau_d
+
+  const Scenario& scenario() const { return s_; }
+
+ private:
+  // Where control() without a record has the controller write the
+  // diagnostics it reads only five fields of: one scratch record per thread
+  // instead of a fresh one, whose default initialisation (15 stores, not
+  // removable across the virtual call) every node would pay for. (A stage
+  // calls Controller::compute_stage, which need not write them at all.)
+  static ControlDiagnostics& stage_diagnostics() {
+    static thread_local ControlDiagnostics scratch;
+    return scratch;
+  }
+  Vec3 control_impl(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
+  void plant_impl(const TimeInputs& in, const StateVec& x, const Vec3& tau, StateVec& dx, StepInfo* info) const;
+  // A node (recorded): control() then plant_derivative().
+  void node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
+  // An RK stage, nothing recorded: control() and plant_derivative() fused, the
+  // vessel state read once and the plant's derivative written straight into
+  // dx; the same calls with the same arguments, in the same order. Inline
+  // (fourth hot-path round): the integrator's system calls it without one
+  // more call frame per stage.
+  void stage_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx) const {
+    const VesselState vs = vessel_state(x);
+    const double* xo = x.data() + 6 + nc_;
+    double* const out = dx.data();
+    double* xo_dot = out + 6 + nc_;
+    DisturbanceEstimate est;
+    s_.observer->evaluate(in.t, vs, xo, est, xo_dot);
+    const Vec3 tau = vessel_.apply_limits(s_.controller->compute_stage(in.t, vs, in.ref, est, x.data() + 6, out + 6));
+    s_.observer->add_input(vs, tau, xo, xo_dot);
+    Vec3 eta_dot, nu_dot;
+    vessel_.derivative(vs, tau, in.tau_d, eta_dot, nu_dot);
+    for (int i = 0; i < 3; ++i) {
+      out[i] = eta_dot[i];
+      out[3 + i] = nu_dot[i];
+    }
+  }
+
+  Scenario s_;  // a copy: shares the immutable plug-ins, so the loop outlives its argument
+  Vessel vessel_;
+  int nc_, no_, n_;
+};
+
+// The time inputs of the latest distinct time, for one run (one thread): RK4's
+// two mid stages share t + h/2, and its last stage is the next node, so a step
+// evaluates the reference and the disturbance twice instead of four times.
+// Keyed on the bits of t: a hit returns exactly what the miss at t returned.
+// Without `grid_step` a miss is time_inputs(t), bit for bit. With grid_step > 0
+// (RK4: dt/2, the spacing of its distinct stage times) the disturbance comes
+// from its grid evaluator when the family has one and the observer does not
+// hand over the true disturbance itself (Observer::reads_true_disturbance) (Disturbance::grid_evaluator:
+// sinusoids advance by the angle-addition recurrence, within the bound stated
+// there of eval(t)); the reference is always evaluated directly.
+class TimeInputCache {
+ public:
+  explicit TimeInputCache(const ClosedLoop& loop, double grid_step = 0.0)
+      : loop_(loop),
+        dist_(grid_step > 0 && !loop.scenario().observer->reads_true_disturbance()
+                  ? loop.scenario().disturbance->grid_evaluator(grid_step)
+                  : nullptr) {}
+  const TimeInputs& at(double t) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &t, sizeof bits);
+    if (!valid_ || bits != bits_) {
+      if (dist_) {
+        in_.t = t;
+        in_.ref = loop_.scenario().reference->eval(t);
+        in_.tau_d = dist_->eval(t);
+      } else {
+        loop_.time_inputs(t, in_);
+      }
+      bits_ = bits;
+      valid_ = true;
+    }
+    return in_;
+  }
+  bool grid_evaluated() const { return dist_ != nullptr; }
+
+ private:
+  const ClosedLoop& loop_;
+  std::unique_ptr<DisturbanceGridEvaluator> dist_;  // nullptr: the disturbance's eval()
+  TimeInputs in_;
+  std::uint64_t bits_ = 0;
+  bool valid_ = false;
+};
+
+}  // namespace usv
