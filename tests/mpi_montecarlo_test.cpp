@@ -17,6 +17,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "experiments/sim/scenario.hpp"
@@ -90,6 +91,15 @@ TEST(MpiMonteCarlo, OneTwoAndThreeRanksGiveTheBytesOfOneProcess) {
       argv.push_back(a);
     ASSERT_EQ(run(argv, out + ".log"), 0) << slurp(out + ".log");
     for (const char* f : kFiles) EXPECT_EQ(slurp(single + "/" + f), slurp(out + "/" + f)) << n << " ranks: " << f;
+    if (n == 1) continue;
+    // The exit line gives one waiting fraction in [0, 1] per worker rank (rank 0 never waits).
+    const std::string log = slurp(out + ".log"), key = "worker ranks 1.." + std::to_string(n - 1) + " waited for work:";
+    const std::size_t at = log.find(key);
+    ASSERT_NE(at, std::string::npos) << log;
+    std::istringstream fractions(log.substr(at + key.size(), log.find('\n', at) - at - key.size()));
+    int count = 0;
+    for (double x = 0; fractions >> x; ++count) EXPECT_TRUE(x >= 0 && x <= 1) << x;
+    EXPECT_EQ(count, n - 1) << log;
   }
 }
 

@@ -119,6 +119,56 @@ class RowReader {
   std::deque<std::size_t> open_;  // the files with an open descriptor, oldest first
 };
 
+// Names the shards whose rows are missing from a merge: when the given shard
+// folders agree on n, a run i belongs to shard i % n + 1, which is either given
+// (unfinished: its folder and row count) or not given at all.
+std::string incomplete_shards(const std::vector<std::string>& dirs, const JournalIndex& idx, const Sweep& s) {
+  const std::string generic = "a shard is missing or unfinished";
+  std::vector<std::string> folder_of;  // by k - 1
+  long n = 0;
+  for (const auto& d : dirs) {
+    const std::string f = d + "/shard.json";
+    if (!fs::exists(f)) return generic;
+    const json j = load_json_file(f);
+    if (!j.contains("k") || !j.contains("n") || !j["k"].is_number_integer() || !j["n"].is_number_integer())
+      return generic;
+    const long k = j["k"].get<long>(), nn = j["n"].get<long>();
+    if ((n != 0 && nn != n) || nn < 1 || k < 1 || k > nn) return generic;  // shards of different n
+    n = nn;
+    folder_of.resize(static_cast<std::size_t>(n));
+    folder_of[static_cast<std::size_t>(k - 1)] = d;
+  }
+  if (n == 0) return generic;
+  std::vector<long> have(static_cast<std::size_t>(n), 0), want(static_cast<std::size_t>(n), 0);
+  for (std::size_t slot = 0; slot < idx.offsets.size(); ++slot) {
+    const std::size_t k0 = static_cast<std::size_t>(static_cast<long>(slot / s.configs.size()) % n);
+    ++want[k0];
+    if (idx.offsets[slot] != kNoRow) ++have[k0];
+  }
+  std::string absent, unfinished;
+  int named = 0, more = 0;
+  for (std::size_t k0 = 0; k0 < have.size(); ++k0) {
+    if (have[k0] == want[k0]) continue;
+    if (++named > 20) {  // a bounded message, whatever the number of shards
+      ++more;
+      continue;
+    }
+    const std::string name = std::to_string(k0 + 1) + "/" + std::to_string(n);
+    if (folder_of[k0].empty()) {
+      absent += (absent.empty() ? "" : ", ") + name;
+    } else {
+      unfinished += (unfinished.empty() ? "" : ", ") + name + " in " + folder_of[k0] + " (" +
+                    std::to_string(have[k0]) + " of " + std::to_string(want[k0]) + " rows)";
+    }
+  }
+  std::string msg;
+  if (!absent.empty()) msg += "shard" + std::string(absent.find(',') == std::string::npos ? " " : "s ") + absent +
+                              " not given";
+  if (!unfinished.empty()) msg += (msg.empty() ? "" : "; ") + std::string("unfinished: ") + unfinished;
+  if (more > 0) msg += "; and " + std::to_string(more) + " more shards";
+  return msg + " (finish a shard with `usvbench montecarlo SWEEP --shard k/n --resume --out ITS_FOLDER`)";
+}
+
 }  // namespace
 
 JournalIndex index_journals(const std::vector<std::string>& files, const Sweep& s, const TaskSpace& ts) {
@@ -205,7 +255,7 @@ MergedJournal read_shards(const std::vector<std::string>& dirs) {
   const long total = m.sweep.runs * static_cast<long>(m.sweep.configs.size());
   if (m.index.present != total)
     throw InputError("merge: " + std::to_string(m.index.present) + " of " + std::to_string(total) +
-                     " (run, configuration) rows present; a shard is missing or unfinished");
+                     " (run, configuration) rows present; " + incomplete_shards(dirs, m.index, m.sweep));
   return m;
 }
 

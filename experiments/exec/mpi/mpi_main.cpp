@@ -52,10 +52,11 @@ int main(int argc, char** argv) {
     rc = run_cli(argc, argv);
     usv::install_task_distributor(nullptr);
     if (rank == 0 && distributed && d.processes() > 1 && !d.idle_fractions().empty()) {
+      // Rank 0 serves and computes, it never waits for work: only the workers' shares are listed.
       std::string f;
-      for (double x : d.idle_fractions()) f += " " + std::to_string(x).substr(0, 5);
-      std::fprintf(stderr, "usvbench-mpi: %d ranks; idle fraction per rank (rank 0 first):%s\n", d.processes(),
-                   f.c_str());
+      for (std::size_t r = 1; r < d.idle_fractions().size(); ++r) f += " " + std::to_string(d.idle_fractions()[r]).substr(0, 5);
+      std::fprintf(stderr, "usvbench-mpi: %d ranks; fraction of the wall time worker ranks 1..%d waited for work:%s\n",
+                   d.processes(), d.processes() - 1, f.c_str());
     }
   }
   if (rc != 0) {
