@@ -173,6 +173,8 @@ mid=$(sbatch --parsable --dependency=afterany:"$jid" --export="$vars" scripts/cl
 wait_job "$jid"
 wait_job "$mid"
 [ "$(states "$mid")" = COMPLETED ] || fail "merge after the resubmission: $(states "$mid")"
+again=$(sed -n 's/^montecarlo: 16 tasks (\([0-9]*\) run now.*/\1/p' "slurm-${jid}_2.out")
+[ -n "$again" ] && [ "$again" -lt 16 ] || fail "the resubmitted task did not resume: ${again:-no} tasks run"
 same_as_single results/cancel/merged "task 2 cancelled, resubmitted as printed"
 
 # 3. A task requeued while it runs (as preemption or a node failure would).
@@ -181,12 +183,22 @@ jid=$(sbatch --parsable --array=1-4 --export="$vars" scripts/cluster/slurm_array
 mid=$(sbatch --parsable --dependency=afterany:"$jid" --export="$vars" scripts/cluster/slurm_merge.sbatch)
 wait_inside "${jid}_3" results/requeue/shard_3
 scontrol requeue "${jid}_3"
-scontrol update JobId="${jid}_3" StartTime=now  # Slurm holds a requeued job ~2 min otherwise
+# Slurm holds a requeued job for about 2 min (Reason=BeginTime): once it is
+# pending again, start it at once, as docs/cluster.md says.
+for ((i = 0; ; ++i)); do
+  [ "$(squeue -h -j "${jid}_3" -o %T 2>/dev/null)" = PENDING ] && break
+  [ $i -lt $((WAIT * 10)) ] || fail "${jid}_3 not pending after the requeue: $(states "${jid}_3")"
+  sleep 0.1
+done
+scontrol update JobId="${jid}_3" StartTime=now
 wait_job "$jid"
 wait_job "$mid"
 [ "$(states "$mid")" = COMPLETED ] || fail "merge after a requeue: $(states "$mid")"
 [ "$(grep -c '^slurm_array: shard 3/4' "slurm-${jid}_3.out")" = 2 ] || fail "slurm-${jid}_3.out does not hold both attempts"
 grep -q '^slurm_array: shard 3/4, .*restart 1,' "slurm-${jid}_3.out" || fail "no restart 1 in slurm-${jid}_3.out"
+# The second attempt resumed: it ran only the tasks the first one had not journalled.
+again=$(sed -n 's/^montecarlo: 16 tasks (\([0-9]*\) run now.*/\1/p' "slurm-${jid}_3.out" | tail -n 1)
+[ -n "$again" ] && [ "$again" -lt 16 ] || fail "the requeued task did not resume: ${again:-no} tasks run in its second attempt"
 same_as_single results/requeue/merged "task 3 requeued while running"
 
 # 4. Two MPI ranks under srun --mpi=pmix.

@@ -18,6 +18,7 @@ OUT=${OUT:-results/paper_straight_mc}
 ARRAY_BASE=${ARRAY_BASE:-1}
 is_count() { [[ $1 =~ ^[0-9]{1,9}$ ]]; }  # checked before any arithmetic on it
 is_count "${SHARDS:-}" && [ "$SHARDS" -ge 1 ] || { echo "slurm_array: SHARDS must be the number of shards, got '${SHARDS:-}'" >&2; exit 2; }
+SHARDS=$((10#$SHARDS))  # 08 is 8, not an octal error
 is_count "${SLURM_ARRAY_TASK_ID:-}" || { echo "slurm_array: SLURM_ARRAY_TASK_ID is not set: submit with sbatch --array" >&2; exit 2; }
 [[ $ARRAY_BASE == 0 || $ARRAY_BASE == 1 ]] || { echo "slurm_array: ARRAY_BASE must be 0 or 1, got '$ARRAY_BASE'" >&2; exit 2; }
 k=$((10#$SLURM_ARRAY_TASK_ID - ARRAY_BASE + 1))

@@ -15,6 +15,7 @@ SWEEP=${SWEEP:-sweeps/paper_straight_mc.json}
 OUT=${OUT:-results/paper_straight_mc}
 ARRAY_BASE=${ARRAY_BASE:-1}
 [[ ${SHARDS:-} =~ ^[0-9]{1,9}$ ]] && [ "$SHARDS" -ge 1 ] || { echo "slurm_merge: SHARDS must be the number of shards, got '${SHARDS:-}'" >&2; exit 2; }
+SHARDS=$((10#$SHARDS))  # 08 is 8, not an octal error
 [[ $ARRAY_BASE == 0 || $ARRAY_BASE == 1 ]] || { echo "slurm_merge: ARRAY_BASE must be 0 or 1, got '$ARRAY_BASE'" >&2; exit 2; }
 q() { if [[ $1 =~ ^[A-Za-z0-9_./:=,@%+-]+$ ]]; then printf '%s' "$1"; else printf '%q' "$1"; fi; }  # shell-quoted if needed
 dirs=() missing=() tasks=""

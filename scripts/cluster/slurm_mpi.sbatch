@@ -3,9 +3,9 @@
 # with --cpus-per-task OpenMP threads. Submit (docs/cluster.md):
 #   sbatch --export=ALL,USVBENCH_MPI=$PWD/build/usvbench-mpi,SWEEP=sweeps/paper_straight_mc.json,OUT=results/mc \
 #     scripts/cluster/slurm_mpi.sbatch
-# --mpi=pmix: Debian's Open MPI starts only through PMIx, and a site's MpiDefault
-# is often none (`srun --mpi=list` shows what the site offers). --resume: a
-# requeued or resubmitted job finishes the sweep.
+# --mpi=pmix: the plug-in through which Debian's Open MPI starts under srun; a
+# site's MpiDefault is often none (`srun --mpi=list` shows what it offers).
+# --resume: a requeued or resubmitted job finishes the sweep.
 #SBATCH --job-name=usvbench-mpi
 #SBATCH --nodes=4
 #SBATCH --ntasks-per-node=1
