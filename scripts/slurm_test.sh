@@ -121,7 +121,7 @@ same_as_single() {
   for f in runs.csv summary.json summary.csv paired.json paired.csv report.md; do
     cmp -s "$T/work/single/$f" "$1/$f" || fail "$1/$f differs from one process's ($2)"
   done
-  say "$2: merged files byte-identical to one process"
+  say "$2: files byte-identical to one process"
 }
 
 # --- the sweep: 16 runs x 4 configurations, 40 s horizon, 4 shards of a few seconds each ---
