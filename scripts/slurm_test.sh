@@ -33,9 +33,21 @@ if [ ${#need[@]} -gt 0 ]; then
   [ "$(id -u)" = 0 ] || fail "${need[*]} not installed and not root: apt-get install ${need[*]}"
   say "installing ${need[*]}"
   export DEBIAN_FRONTEND=noninteractive
+  # The packages' scripts would start the system's munged (and slurmd once
+  # configured) through invoke-rc.d; a policy-rc.d that says "no" (101) for
+  # the length of the install keeps them from leaving daemons behind.
+  policy=""
+  if [ ! -e /usr/sbin/policy-rc.d ]; then
+    policy=/usr/sbin/policy-rc.d
+    trap 'rm -f "$policy"' EXIT
+    printf '#!/bin/sh\nexit 101\n' >"$policy" && chmod 755 "$policy" || fail "cannot write $policy"
+  fi
+  ok=1
   apt-get install -y --no-install-recommends "${need[@]}" </dev/null ||
-    { apt-get update </dev/null && apt-get install -y --no-install-recommends "${need[@]}" </dev/null; } ||
-    fail "cannot install ${need[*]}"
+    { apt-get update </dev/null && apt-get install -y --no-install-recommends "${need[@]}" </dev/null; } || ok=0
+  [ -z "$policy" ] || rm -f "$policy"
+  trap - EXIT
+  [ $ok = 1 ] || fail "cannot install ${need[*]}"
 fi
 [ "$(id -u)" = 0 ] || fail "the daemons run as root (SlurmUser=root): run as root"
 
