@@ -8,7 +8,8 @@
 #   2. one array task cancelled while it runs, recovered with the lines the
 #      merge job prints;
 #   3. one array task requeued while it runs (scontrol requeue);
-#   4. a 2-rank usvbench-mpi job under srun --mpi=pmix (slurm_mpi.sbatch).
+#   4. a 2-rank usvbench-mpi job under srun --mpi=pmix (slurm_mpi.sbatch);
+#   5. the same under mpirun inside the allocation.
 # Installs slurm-wlm and munge when absent (apt-get, as root). Fails, saying
 # why, when Slurm cannot start. Stops every daemon it started by PID and
 # removes its folder on every exit path.
@@ -221,4 +222,12 @@ wait_job "$jid"
 [ "$(states "$jid")" = COMPLETED ] || fail "MPI job: $(states "$jid")"
 grep -q "usvbench-mpi: 2 ranks" "slurm-$jid.out" || fail "slurm-$jid.out: the job did not run 2 ranks"
 same_as_single results/mpi "2 ranks under srun --mpi=pmix"
+
+# 5. The doc's alternative where no PMIx plug-in exists: mpirun inside the allocation.
+cmd="mpirun --allow-run-as-root $(printf '%q' "$USVBENCH_MPI") montecarlo $(printf '%q' "$SWEEP") --out results/mpirun --resume --threads 1"
+jid=$(sbatch --parsable --nodes=1 --ntasks-per-node=2 --cpus-per-task=1 --wrap="$cmd")
+wait_job "$jid"
+[ "$(states "$jid")" = COMPLETED ] || fail "mpirun job: $(states "$jid")"
+grep -q "usvbench-mpi: 2 ranks" "slurm-$jid.out" || fail "slurm-$jid.out: mpirun did not start 2 ranks"
+same_as_single results/mpirun "2 ranks under mpirun in sbatch"
 say "all passed"
