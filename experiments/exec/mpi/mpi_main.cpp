@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
     if (rank == 0 && distributed && d.processes() > 1 && !d.idle_fractions().empty()) {
       // Rank 0 serves and computes, it never waits for work: only the workers' shares are listed.
       std::string f;
-      for (std::size_t r = 1; r < d.idle_fractions().size(); ++r) f += " " + std::to_string(d.idle_fractions()[r]).substr(0, 5);
+      const auto& idle = d.idle_fractions();
+      for (std::size_t r = 1; r < idle.size(); ++r) f += " " + std::to_string(idle[r]).substr(0, 5);
       std::fprintf(stderr, "usvbench-mpi: %d ranks; fraction of the wall time worker ranks 1..%d waited for work:%s\n",
                    d.processes(), d.processes() - 1, f.c_str());
     }
