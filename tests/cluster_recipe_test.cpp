@@ -26,10 +26,18 @@ namespace fs = std::filesystem;
 using test::slurp;
 
 // Runs argv with the current environment plus `env` (NAME=value), stdout and
-// stderr into `log` if given; returns the exit code.
+// stderr into `log` if given; returns the exit code. The variables the scripts
+// read are dropped from the inherited environment (the suite may itself run
+// inside a Slurm job).
 int run(const std::vector<std::string>& argv, const std::vector<std::string>& env, const std::string& log = "") {
   std::vector<std::string> envs;
-  for (char** e = environ; *e; ++e) envs.emplace_back(*e);
+  for (char** e = environ; *e; ++e) {
+    const std::string v = *e, name = v.substr(0, v.find('='));
+    if (name.rfind("SLURM_", 0) == 0 || name == "SHARDS" || name == "ARRAY_BASE" || name == "RUNS" ||
+        name == "USVBENCH" || name == "SWEEP" || name == "OUT")
+      continue;
+    envs.push_back(v);
+  }
   envs.insert(envs.end(), env.begin(), env.end());
   std::vector<char*> a, ev;
   for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
