@@ -2,8 +2,10 @@
 // failure throws IoError with the system's reason (strerror), e.g.
 // "cannot write out/.trajectory.csv.tmp123: No space left on device".
 //
-// Test seam: with USVBENCH_FAIL_WRITE=N in the environment, the N-th call of
-// write_all() in the process fails as if the disk were full (ENOSPC).
+// Test seam: with USVBENCH_FAIL_WRITE=N in the environment (or
+// test_hooks::fail_nth_write(N)), the N-th call of write_all() or write_fd_all()
+// in the process fails as if the disk were full (ENOSPC); write_fd_all() first
+// writes half of its bytes, as a disk that fills up in the middle of a row does.
 #pragma once
 
 #include <cstdio>
@@ -25,7 +27,14 @@ void write_all(std::FILE* f, const char* data, std::size_t n, const std::string&
 inline void write_all(std::FILE* f, const std::string& s, const std::string& path) {
   write_all(f, s.data(), s.size(), path);
 }
+// write(2) until all n bytes are written (EINTR retried), checked.
+void write_fd_all(int fd, const char* data, std::size_t n, const std::string& path);
 // fflush, fsync (if `sync`) and fclose, each checked; f is closed (and null) afterwards either way.
 void close_file(std::FILE*& f, const std::string& path, bool sync = true);
+
+namespace test_hooks {
+// The n-th write from now fails with ENOSPC (0: none); overrides USVBENCH_FAIL_WRITE.
+void fail_nth_write(long n);
+}  // namespace test_hooks
 
 }  // namespace usv

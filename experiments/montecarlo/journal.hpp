@@ -124,20 +124,8 @@ DoneSet open_journal(const std::string& out, const Sweep& s, const Shard& shard,
 // The tasks completed by an existing journal (ranks that do not write); a missing file: none.
 DoneSet read_done(const std::string& path, const Sweep& s, const Shard& shard);
 
-// Appends rows to an open journal, one fflush per row.
-class JournalAppender {
- public:
-  explicit JournalAppender(const std::string& path);
-  ~JournalAppender();
-  JournalAppender(const JournalAppender&) = delete;
-  JournalAppender& operator=(const JournalAppender&) = delete;
-  void append(std::string_view line);  // line + '\n', written and flushed, checked (IoError)
-  void close();                         // fsync + close, checked
-
- private:
-  std::string path_;
-  std::FILE* f_ = nullptr;
-};
+// Rows are appended through JournalFile (experiments/io/journal_file.hpp):
+// each row whole or not at all, a full disk an IoError naming the journal.
 
 // Where the row of each task is, over one or more journal files read as one
 // (file f's byte o at bases[f] + o): the first row of each task, as

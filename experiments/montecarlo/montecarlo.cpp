@@ -18,6 +18,7 @@
 #include "analysis/sweep_summary.hpp"
 #include "core/interrupt.hpp"
 #include "experiments/io/figures.hpp"
+#include "experiments/io/journal_file.hpp"
 #include "experiments/montecarlo/journal.hpp"
 #include "experiments/io/output_dir.hpp"
 #include "experiments/io/progress.hpp"
@@ -128,7 +129,7 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   const long limit = opt.max_tasks >= 0 ? std::min<long>(opt.max_tasks, todo) : todo;
 
   // A finished row goes to the journal and is not kept.
-  std::optional<JournalAppender> journal;
+  std::optional<JournalFile> journal;
   if (dist.is_writer()) journal.emplace(opt.out + "/" + kJournalFile);
   ProgressBar bar("montecarlo", opt.progress && dist.is_writer());
   long finished = 0;

@@ -7,13 +7,14 @@
 #pragma once
 
 #include <chrono>
-#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "experiments/tune/tune.hpp"
 
 namespace usv {
+class JournalFile;
 namespace tune_detail {
 
 // ---- scoring (score.cpp) ----
@@ -53,19 +54,21 @@ struct JournalContents {
 // Reads `path` (InputError when it belongs to another setup); a torn last row is dropped.
 JournalContents read_tune_journal(const std::string& path, const TuneSpec& s, const std::string& fingerprint);
 
-// Appends rows to DIR/tune.journal.csv (the writer process only). open() writes
-// the first line (fingerprint, normalisers) and the header; with replayed rows
-// it rewrites the file atomically first, so that a torn row disappears.
+// Appends rows to DIR/tune.journal.csv (the writer process only) through the
+// journal primitive. open() writes the first line (fingerprint, normalisers),
+// the header and the replayed rows atomically, so that a torn row disappears;
+// append() writes one row whole or not at all (IoError on a full disk).
 class JournalWriter {
  public:
+  JournalWriter();
+  ~JournalWriter();
   void open(const std::string& path, const std::string& fingerprint, const std::vector<Normaliser>& norms,
             const std::string& header, const std::vector<Row>& replayed);
-  bool is_open() const { return out_.is_open(); }
+  bool is_open() const { return file_ != nullptr; }
   void append(const Row& r);
 
  private:
-  std::ofstream out_;
-  std::string path_;
+  std::unique_ptr<JournalFile> file_;
 };
 
 // ---- outputs (outputs.cpp) ----
@@ -75,7 +78,6 @@ struct TuneRun {  // what the loop hands to the outputs
   long best_index = 0;
   long replayed = 0;
   bool complete = true;
-  bool interrupted = false;
   std::vector<std::string> stage_results;
   std::vector<Normaliser> norms;
   std::string fingerprint, header;

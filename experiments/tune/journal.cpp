@@ -1,14 +1,18 @@
 // The rows of history.csv and the journal of `usvbench tune`
 // (DIR/tune.journal.csv, docs/tuning.md "Journal, resume, interruption"):
 // first line "# usvbench tune journal <fingerprint> normalisers v:source;...",
-// then the history.csv header and one row per evaluation, flushed as it is
-// written. --resume reads it back exactly (shortest round-trip numbers).
+// then the history.csv header and one row per evaluation, written through the
+// journal primitive (experiments/io/journal_file.hpp: each row whole or not at
+// all, a full disk an IoError, exit 6). --resume reads it back exactly
+// (shortest round-trip numbers).
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
-#include "experiments/io/output_dir.hpp"
+#include "core/io.hpp"
+#include "experiments/io/journal_file.hpp"
 #include "experiments/tune/internal.hpp"
 
 namespace usv {
@@ -112,12 +116,32 @@ Row parse_row(const std::string& line, const TuneSpec& s) {
   return r;
 }
 
+namespace {
+
+// The whole file (checked); a missing file is empty.
+std::string read_all(const std::string& path) {
+  std::string text;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return text;
+  char buf[65536];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  const bool failed = std::ferror(f) != 0;
+  const int err = errno;
+  std::fclose(f);
+  if (failed) throw_io_error("cannot read", path, err ? err : EIO);
+  return text;
+}
+
+}  // namespace
+
 JournalContents read_tune_journal(const std::string& path, const TuneSpec& s, const std::string& fingerprint) {
   JournalContents j;
-  std::ifstream in(path);
+  const std::string all = read_all(path);
+  // Complete lines only: a last line without '\n' was torn by a kill and is simulated again.
+  std::stringstream in(all.substr(0, complete_length(all)));
   std::string l1, l2, line;
-  std::getline(in, l1);
-  std::getline(in, l2);
+  if (!std::getline(in, l1) || !std::getline(in, l2)) return j;  // no complete head: start afresh
   const std::string want = "# usvbench tune journal " + fingerprint + " normalisers ";
   if (l1.rfind(want, 0) != 0)
     throw InputError("--resume: " + path + " was written by a different tune setup (fingerprint differs)");
@@ -129,38 +153,30 @@ JournalContents read_tune_journal(const std::string& path, const TuneSpec& s, co
     j.norms.push_back({parse_double(tok.substr(0, colon)), tok.substr(colon + 1)});
   }
   if (j.norms.size() != s.terms.size()) throw InputError("--resume: the journal's normalisers do not match");
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
+  for (std::size_t lineno = 3; std::getline(in, line); ++lineno) {
     try {
       j.rows.push_back(parse_row(line, s));
-    } catch (const std::exception&) {
-      break;  // a row cut short by a kill: simulate it again
+    } catch (const std::exception& e) {
+      throw InputError("--resume: " + path + ":" + std::to_string(lineno) + ": " + e.what());
     }
   }
   return j;
 }
 
+// The head and the replayed rows go to the file at once (atomically: a torn row of
+// the earlier run disappears); the rows that follow are appended one at a time.
 void JournalWriter::open(const std::string& path, const std::string& fingerprint, const std::vector<Normaliser>& norms,
                          const std::string& header, const std::vector<Row>& replayed) {
-  path_ = path;
-  const std::string head = journal_head(fingerprint, norms, header);
-  if (replayed.empty()) {
-    out_.open(path, std::ios::binary | std::ios::trunc);
-    out_ << head;
-  } else {
-    std::string text = head;
-    for (const auto& r : replayed) text += row_line(r) + "\n";
-    write_file_atomic(path, text);
-    out_.open(path, std::ios::binary | std::ios::app);
-  }
-  out_.flush();
-  if (!out_) throw std::runtime_error("cannot write " + path);
+  std::string text = journal_head(fingerprint, norms, header);
+  for (const auto& r : replayed) text += row_line(r) + "\n";
+  create_journal(path, text);
+  file_ = std::make_unique<JournalFile>(path);
 }
 
-void JournalWriter::append(const Row& r) {
-  out_ << row_line(r) << "\n";
-  out_.flush();
-}
+void JournalWriter::append(const Row& r) { file_->append(row_line(r)); }
+
+JournalWriter::JournalWriter() = default;
+JournalWriter::~JournalWriter() = default;
 
 }  // namespace tune_detail
 }  // namespace usv
