@@ -25,7 +25,7 @@ namespace usv::cli {
 inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitDiverged = 3, kExitIncomplete = 4,
                      kExitBusy = 5, kExitIo = 6;
 
-// The help of the --progress option that simulate, reproduce and montecarlo share.
+// The help of the --progress option that simulate, reproduce, montecarlo, tune and compare share.
 inline constexpr const char* kProgressHelp =
     "auto (bar on a terminal, else a status line every 30 s), always (bar) or never";
 
@@ -58,9 +58,9 @@ CommandPtr setup_defaults(CLI::App& app);
 CommandPtr setup_reproduce(CLI::App& app, std::string& progress);
 CommandPtr setup_montecarlo(CLI::App& app, std::string& progress);
 CommandPtr setup_merge(CLI::App& app);
-CommandPtr setup_tune(CLI::App& app);
+CommandPtr setup_tune(CLI::App& app, std::string& progress);
 CommandPtr setup_bench(CLI::App& app);
-CommandPtr setup_compare(CLI::App& app);
+CommandPtr setup_compare(CLI::App& app, std::string& progress);
 CommandPtr setup_figures(CLI::App& app);
 
 }  // namespace usv::cli

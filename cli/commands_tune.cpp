@@ -47,7 +47,7 @@ class TuneCommand : public Command {
     std::printf("\n  best: %s\n  report in %s/report.md\n", gains.c_str(), opt.out.c_str());
     if (!r.complete) {
       std::fprintf(stderr, "tune: stopped before the end of the budget; best-so-far written; finish with --resume\n");
-      return r.interrupted ? 130 : kExitIncomplete;
+      return kExitIncomplete;
     }
     return kExitOk;
   }
@@ -92,7 +92,7 @@ class CompareCommand : public Command {
 
 }  // namespace
 
-CommandPtr setup_tune(CLI::App& app) {
+CommandPtr setup_tune(CLI::App& app, std::string& progress) {
   auto c = std::make_unique<TuneCommand>();
   auto* tn = c->sub =
       app.add_subcommand("tune",
@@ -110,10 +110,11 @@ CommandPtr setup_tune(CLI::App& app) {
   tn->add_option("--stop-after", c->opt.stop_after, "Stop after this many evaluations in total (tests --resume)")
       ->check(integer_in(1, 1000000000L));
   tn->add_flag("--no-figures", c->no_figures, "Skip the tracks and matplotlib figures");
+  tn->add_option("--progress", progress, kProgressHelp);
   return c;
 }
 
-CommandPtr setup_compare(CLI::App& app) {
+CommandPtr setup_compare(CLI::App& app, std::string& progress) {
   auto c = std::make_unique<CompareCommand>();
   auto* cmp = c->sub =
       app.add_subcommand("compare",
@@ -127,6 +128,7 @@ CommandPtr setup_compare(CLI::App& app) {
   cmp->add_option("--seed", c->seed, "NLopt seed (overrides optimizer.seed)")->check(seed_value());
   cmp->add_flag("--resume", c->opt.resume, "Continue the tunes and the held-out sweep from their journals");
   cmp->add_flag("--no-figures", c->no_figures, "Skip the tracks and matplotlib figures");
+  cmp->add_option("--progress", progress, kProgressHelp);
   return c;
 }
 

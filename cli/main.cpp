@@ -35,9 +35,9 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
   commands.push_back(setup_reproduce(app, progress_opt));
   commands.push_back(setup_montecarlo(app, progress_opt));
   commands.push_back(setup_merge(app));
-  commands.push_back(setup_tune(app));
+  commands.push_back(setup_tune(app, progress_opt));
   commands.push_back(setup_bench(app));
-  commands.push_back(setup_compare(app));
+  commands.push_back(setup_compare(app, progress_opt));
   commands.push_back(setup_figures(app));
 
   try {

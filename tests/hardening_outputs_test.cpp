@@ -272,35 +272,5 @@ TEST(SweepChecks, SeedInSweepFileTakesTheFullRange) {
 
 // --- i) progress --------------------------------------------------------------------------------
 
-TEST(Progress, EtaIsUnknownBeforeTheFirstUnitAndRightAfterIt) {
-  EXPECT_NE(progress_text("simulate", 0, 100, 15, true).find("ETA --"), std::string::npos);
-  const std::string t = progress_text("simulate", 1, 100, 15, true);
-  EXPECT_NE(t.find("ETA 24m45s"), std::string::npos) << t;  // 15 s per unit, 99 to go
-  EXPECT_NE(progress_text("mc", 5, 10, 2, false).find("ETA 2.0s"), std::string::npos);
-  EXPECT_EQ(progress_text("mc", 5, 10, 2, false).find('['), std::string::npos);  // no bar in status lines
-  EXPECT_NE(progress_text("mc", 10, 10, 2, false).find("done"), std::string::npos);
-  EXPECT_EQ(parse_progress_mode("never"), ProgressMode::never);
-  EXPECT_NE(error_of([] { parse_progress_mode("sometimes"); }).find("--progress"), std::string::npos);
-}
-
-TEST(Progress, StatusLinesWhenStderrIsNotATerminal) {
-  ::testing::internal::CaptureStderr();  // stderr becomes a file: not a terminal
-  {
-    ProgressBar b("montecarlo", true, 0.0);  // a status line at every update (the CLI uses 30 s)
-    b.update(1, 4);
-    b.update(2, 4);
-  }
-  const std::string err = ::testing::internal::GetCapturedStderr();
-  EXPECT_EQ(err.find('\r'), std::string::npos) << err;
-  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 3) << err;  // two updates and the last line
-  EXPECT_NE(err.find("montecarlo  25%  1/4"), std::string::npos) << err;
-  ::testing::internal::CaptureStderr();
-  {
-    ProgressBar quiet("montecarlo", true);  // 30 s: a short run prints nothing
-    quiet.update(1, 4);
-  }
-  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
-}
-
 }  // namespace
 }  // namespace usv

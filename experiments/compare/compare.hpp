@@ -63,7 +63,7 @@ struct CompareControllerResult {
 
 struct CompareResult {
   std::vector<CompareControllerResult> controllers;
-  bool complete = true;  // false: a tune was interrupted (finish with --resume)
+  bool complete = true;  // false: a tune stopped before its budget (a signal throws Interrupted instead)
   std::vector<std::string> changed_claims;  // claim ids whose verdict differs under the tuned gains
   double wall_seconds = 0;
 };

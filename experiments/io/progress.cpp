@@ -34,7 +34,8 @@ void set_progress_mode(ProgressMode m) { g_mode = static_cast<int>(m); }
 ProgressMode progress_mode() { return static_cast<ProgressMode>(g_mode.load()); }
 bool progress_wanted() { return progress_mode() != ProgressMode::never; }
 
-std::string progress_text(const std::string& label, double done, double total, double elapsed, bool bar) {
+std::string progress_text(const std::string& label, double done, double total, double elapsed, bool bar,
+                          const std::string& note) {
   const double frac = total > 0 ? std::min(1.0, std::max(0.0, done / total)) : 0.0;
   const int pct = static_cast<int>(100.0 * frac);
   std::string eta = "ETA --";
@@ -49,7 +50,7 @@ std::string progress_text(const std::string& label, double done, double total, d
   }
   std::snprintf(buf, sizeof buf, " %3d%%  %.6g/%.6g  %.3g/s  %s elapsed, %s", pct, done, total, rate,
                 seconds(elapsed).c_str(), eta.c_str());
-  return out + buf;
+  return out + buf + (note.empty() ? "" : "  " + note);
 }
 
 ProgressBar::ProgressBar(std::string label, bool enabled, double status_seconds)
@@ -64,10 +65,11 @@ ProgressBar::ProgressBar(std::string label, bool enabled, double status_seconds)
 
 ProgressBar::~ProgressBar() { finish(); }
 
-void ProgressBar::update(double done, double total) {
+void ProgressBar::update(double done, double total, const std::string& note) {
   if (!enabled_ || finished_ || total <= 0) return;
   last_done_ = done;
   last_total_ = total;
+  last_note_ = note;
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (as_bar_) {
     // Redraw when the percentage moves, and at least once a second so that the ETA stays current.
@@ -75,12 +77,12 @@ void ProgressBar::update(double done, double total) {
     if (pct == last_percent_ && el - last_print_ < 1.0) return;
     last_percent_ = pct;
     last_print_ = el;
-    std::fprintf(stderr, "\r%s ", progress_text(label_, done, total, el, true).c_str());
+    std::fprintf(stderr, "\r%s ", progress_text(label_, done, total, el, true, note).c_str());
   } else {
     if (el - last_print_ < status_seconds_ && printed_) return;
     if (!printed_ && el < status_seconds_) return;  // short runs stay silent
     last_print_ = el;
-    std::fprintf(stderr, "%s\n", progress_text(label_, done, total, el, false).c_str());
+    std::fprintf(stderr, "%s\n", progress_text(label_, done, total, el, false, note).c_str());
   }
   printed_ = true;
   std::fflush(stderr);
@@ -94,7 +96,7 @@ void ProgressBar::finish() {
     std::fputc('\n', stderr);
   } else {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    std::fprintf(stderr, "%s\n", progress_text(label_, last_done_, last_total_, el, false).c_str());
+    std::fprintf(stderr, "%s\n", progress_text(label_, last_done_, last_total_, el, false, last_note_).c_str());
   }
   std::fflush(stderr);
 }

@@ -1,5 +1,6 @@
-// Progress of long runs (simulate, reproduce, montecarlo), chosen by
-// --progress auto|always|never:
+// The one progress reporter of the long commands (simulate, reproduce,
+// montecarlo, tune, compare), chosen by the same
+// --progress auto|always|never on each of them:
 //   auto    a bar redrawn in place when stderr is a terminal (and CI is unset);
 //           otherwise (pipes, log files, batch jobs) one status line every
 //           kProgressStatusSeconds seconds, and a last line at the end;
@@ -24,16 +25,18 @@ ProgressMode progress_mode();
 // Whether long runs should report progress at all (mode != never).
 bool progress_wanted();
 
-// One progress report: "label [####      ]  40%  4/10  2.00/s  2.0s elapsed, ETA 3.0s".
+// One progress report: "label [####      ]  40%  4/10  2.00/s  2.0s elapsed, ETA 3.0s",
+// then "  <note>" when a note is given (tune: the best objective so far).
 // `bar` false gives the status-line form without the bar.
-std::string progress_text(const std::string& label, double done, double total, double elapsed, bool bar);
+std::string progress_text(const std::string& label, double done, double total, double elapsed, bool bar,
+                          const std::string& note = "");
 
 class ProgressBar {
  public:
   // status_seconds < 0: kProgressStatusSeconds.
   ProgressBar(std::string label, bool enabled, double status_seconds = -1);
   ~ProgressBar();
-  void update(double done, double total);  // one writer at a time (callers serialise)
+  void update(double done, double total, const std::string& note = "");  // one writer at a time (callers serialise)
   void finish();
 
  private:
@@ -46,6 +49,7 @@ class ProgressBar {
   int last_percent_ = -1;
   double last_print_ = -1e300;
   double last_done_ = 0, last_total_ = 0;
+  std::string last_note_;
   std::chrono::steady_clock::time_point start_;
 };
 

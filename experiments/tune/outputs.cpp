@@ -102,7 +102,6 @@ TuneResult finish_tune(const TuneSpec& s, const TuneOptions& opt, const TuneRun&
   res.evaluations = static_cast<long>(run.rows.size());
   res.replayed = run.replayed;
   res.complete = run.complete;
-  res.interrupted = run.interrupted;
 
   // Collective under MPI: every process runs these.
   const auto m_train_start = run_draws(s, s.train, run.start, opt.threads);

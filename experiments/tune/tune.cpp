@@ -5,16 +5,20 @@
 // (draws.cpp). Under usvbench-mpi every rank runs this same loop with the
 // same seed and data, so every rank asks for the same candidates; only the
 // writer process writes the journal and the outputs and prints progress.
-#include <unistd.h>
-
-#include <csignal>
+//
+// SIGINT/SIGTERM (core/interrupt.hpp, the one mechanism of every command):
+// the evaluation in flight stops (its simulations check the flag), every
+// finished evaluation is in the journal, no outputs are written, and the CLI
+// exits 130/143; --resume continues. A signal during the final re-runs on the
+// training and test draws ends the same way.
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
-#include <optional>
 
+#include "core/interrupt.hpp"
 #include "experiments/exec/task_distributor.hpp"
+#include "experiments/io/progress.hpp"
 #include "experiments/tune/internal.hpp"
 
 namespace usv {
@@ -23,26 +27,6 @@ namespace fs = std::filesystem;
 using namespace tune_detail;
 
 namespace {
-
-volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_sigint(int) { g_interrupted = 1; }
-
-// SIGINT sets a flag for the duration of a tune run; the previous handler comes back after.
-// Not installed under MPI: there Ctrl-C ends the job and --resume completes it.
-class SigintGuard {
- public:
-  SigintGuard() {
-    g_interrupted = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_sigint;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_);
-  }
-  ~SigintGuard() { sigaction(SIGINT, &old_, nullptr); }
-
- private:
-  struct sigaction old_ {};
-};
 
 // Every combination of the discrete choices (one empty combination without any).
 std::vector<std::vector<double>> discrete_combinations(const TuneSpec& s) {
@@ -93,24 +77,16 @@ TuneResult tune(const TuneSpec& s, const TuneOptions& opt) {
   long best_index = -1;
   double best_value = 0;
   const long total = o.budget + 1;
-  std::optional<SigintGuard> sigint;
-  if (dist.processes() == 1) sigint.emplace();
-
-  // A carriage-return line: on a terminal only (a log file or pipe gets the final summary alone).
-  const bool live = opt.progress && writer && ::isatty(2);
+  ProgressBar bar("tune", opt.progress && writer);
+  char best_note[48];
   auto progress = [&] {
-    if (!live) return;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const long done = static_cast<long>(rows.size());
-    const double rate = el > 0 ? done / el : 0.0;
-    const double eta = rate > 0 ? (total - done) / rate : 0.0;
-    std::fprintf(stderr, "\rtune %ld/%ld evaluations  best %.6g  %.2f eval/s  %.0fs elapsed, ETA %.0fs ", done, total,
-                 best_value, rate, el, eta);
-    std::fflush(stderr);
+    std::snprintf(best_note, sizeof best_note, "best %.6g", best_value);
+    bar.update(static_cast<double>(rows.size()), static_cast<double>(total), best_note);
   };
 
   // One evaluation: from the journal while replaying, else simulated (or a repeat of an earlier point).
   auto evaluate = [&](const std::vector<double>& x, const std::string& phase) -> double {
+    throw_if_interrupted();  // also between evaluations answered without a simulation
     Row r;
     if (replay < journal.rows.size()) {
       const Row& j = journal.rows[replay];
@@ -162,7 +138,7 @@ TuneResult tune(const TuneSpec& s, const TuneOptions& opt) {
   // Outer loop over every combination of the discrete choices; the budget is split evenly.
   const std::vector<std::vector<double>> combos = discrete_combinations(s);
   const auto stop_wanted = [&] {
-    return g_interrupted != 0 || (opt.stop_after > 0 && static_cast<long>(rows.size()) >= opt.stop_after);
+    return interrupted() || (opt.stop_after > 0 && static_cast<long>(rows.size()) >= opt.stop_after);
   };
   bool stopped = stop_wanted();
   const long nc = static_cast<long>(combos.size());
@@ -183,14 +159,13 @@ TuneResult tune(const TuneSpec& s, const TuneOptions& opt) {
     for (const auto& sr : r.stage_results) run.stage_results.push_back(sr);
     stopped = r.stopped;
   }
-  if (live) std::fputc('\n', stderr);
+  throw_if_interrupted();  // the optimiser stopped on the signal: no outputs, exit 130/143
+  bar.finish();
   if (replay < journal.rows.size())
     throw std::runtime_error("--resume: the optimiser ended before replaying the whole journal; remove " + journal_path);
 
   run.best_index = best_index;
-  // A SIGINT during the last evaluation ends the optimiser like a converged run: still not complete.
-  run.interrupted = g_interrupted != 0;
-  run.complete = !stopped && !run.interrupted;
+  run.complete = !stopped;
   return finish_tune(s, opt, run, t0);
 }
 

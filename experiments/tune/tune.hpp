@@ -95,8 +95,7 @@ struct TuneResult {
   double train_start = 0, train_best = 0;
   std::optional<double> test_start, test_best;
   long evaluations = 0, replayed = 0;
-  bool complete = true;             // false: stopped early (SIGINT or stop_after); finish with resume
-  bool interrupted = false;         // stopped by SIGINT (the CLI exits 130 after writing best-so-far)
+  bool complete = true;             // false: stopped by stop_after; finish with resume (a signal throws Interrupted)
   double wall_seconds = 0;
 };
 
