@@ -1,6 +1,7 @@
 // usvbench figures DIR: draws again the figures of a result folder, e.g. after
 // matplotlib was missing or a Ctrl-C stopped the drawing (experiments/io/figures.hpp).
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "cli/commands.hpp"
@@ -17,8 +18,12 @@ class FiguresCommand : public Command {
   std::string dir;
 
   int run() override {
+    // The lock first (exit 5 while its command still runs, e.g. montecarlo --resume),
+    // then the kind: a running command's folder holds no finished results yet.
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) throw usv::InputError("figures: " + dir + " is not a folder");
+    const usv::OutputLock lock(dir);
     const usv::ResultKind kind = usv::detect_result_kind(dir);
-    const usv::OutputLock lock(dir);  // one writer per folder: not while its command still runs
     const usv::FigureDraw d = usv::redraw_figures(dir);
     usv::throw_if_interrupted();
     if (!d.ok()) return kExitFailure;  // the warning names the reason

@@ -7,6 +7,10 @@
 #include <set>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace usv {
 
 namespace {
@@ -203,8 +207,25 @@ json parse_json_strict(const std::string& text, const std::string& origin) {
 }
 
 json load_json_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw InputError(path + ": cannot open scenario file (" + std::strerror(errno) + ")");
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; anything but a regular
+  // file (FIFO, folder, device) is refused before a byte is read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw InputError(path + ": cannot open scenario file (" + std::strerror(errno) + ")");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    const bool fifo = S_ISFIFO(st.st_mode), dir = S_ISDIR(st.st_mode);
+    ::close(fd);
+    throw InputError(path + ": not a regular file (" + (fifo ? "a FIFO" : dir ? "a folder" : "a special file") +
+                     "); give a JSON file");
+  }
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  std::FILE* f = ::fdopen(fd, "rb");
+  if (!f) {
+    const int err = errno;
+    ::close(fd);
+    throw InputError(path + ": cannot open scenario file (" + std::strerror(err) + ")");
+  }
   std::string text;
   char buf[65536];
   for (;;) {

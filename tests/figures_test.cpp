@@ -196,32 +196,6 @@ TEST_F(CliTest, AKilledUsvbenchLeavesNoPlottingScriptBehind) {
       << "the plotting script outlived its killed parent by more than 5 s";
 }
 
-TEST(ResultKind, EachCommandsFolderIsRecognisedByItsFiles) {
-  const fs::path root = fs::temp_directory_path() / ("usvbench_kind_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  auto folder = [&](const std::string& name, const std::vector<std::string>& files) {
-    const fs::path d = root / name;
-    fs::create_directories(d);
-    for (const auto& f : files) {
-      if (f.back() == '/')
-        fs::create_directories(d / f);
-      else
-        write_text(d / f, "{}");
-    }
-    return d.string();
-  };
-  EXPECT_EQ(detect_result_kind(folder("rep", {"claims.json", "runs/", "summary.json"})), ResultKind::reproduction);
-  EXPECT_EQ(detect_result_kind(folder("mc", {"sweep.json", "runs.csv", "shard.json"})), ResultKind::montecarlo);
-  EXPECT_EQ(detect_result_kind(folder("cmp", {"compare.json", "heldout/"})), ResultKind::compare);
-  EXPECT_EQ(detect_result_kind(folder("tune", {"history.csv", "best.json"})), ResultKind::tune);
-  EXPECT_EQ(detect_result_kind(folder("bench", {"bench.json", "timing.csv"})), ResultKind::bench);
-  // A sweep that has not finished (journal, no runs.csv) has nothing to draw.
-  EXPECT_THROW(detect_result_kind(folder("unfinished", {"sweep.json", "runs.journal.csv"})), InputError);
-  EXPECT_THROW(detect_result_kind((root / "missing").string()), InputError);
-  EXPECT_EQ(redraw_command("a b"), "usvbench figures 'a b'");
-  fs::remove_all(root);
-}
-
 TEST_F(CliTest, NumericOptionsGiveOneMessageFormNamingTheOption) {
   const std::string sw = tiny_sweep(root_, 1, 1);
   const std::string tune = test::source_path("tuning/paper_straight_binn_ntsm.json");

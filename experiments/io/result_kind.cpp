@@ -39,6 +39,20 @@ std::optional<ResultKind> result_kind_of(const std::string& dir) {
   return std::nullopt;
 }
 
+std::optional<ClaimedKind> claimed_result_kind(const std::string& dir) {
+  if (const auto k = result_kind_of(dir)) return ClaimedKind{*k, true};
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return std::nullopt;
+  if (has(dir, "runs.journal.csv")) return ClaimedKind{ResultKind::montecarlo, false};
+  if (has(dir, "tune.journal.csv")) return ClaimedKind{ResultKind::tune, false};
+  if (has(dir, "heldout_sweep.json")) return ClaimedKind{ResultKind::compare, false};
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_directory(ec) && fs::exists(it->path() / "tune.journal.csv", ec))
+      return ClaimedKind{ResultKind::compare, false};
+  if (has(dir, "runs")) return ClaimedKind{ResultKind::reproduction, false};
+  return std::nullopt;
+}
+
 ResultKind detect_result_kind(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError("figures: " + dir + " is not a folder");
@@ -49,10 +63,11 @@ ResultKind detect_result_kind(const std::string& dir) {
 }
 
 void refuse_other_results(const std::string& dir, ResultKind mine) {
-  const auto k = result_kind_of(dir);
-  if (k && *k != mine)
-    throw InputError("--out: " + dir + " holds the results of `usvbench " + result_kind_name(*k) +
-                     "`; choose another folder (they would be mixed and partly overwritten)");
+  const auto k = claimed_result_kind(dir);
+  if (k && k->kind != mine)
+    throw InputError("--out: " + dir + " holds the " + (k->finished ? "" : "unfinished ") + "results of `usvbench " +
+                     result_kind_name(k->kind) + "`; choose another folder (they would be mixed and partly overwritten" +
+                     (k->finished ? "" : ", and it could no longer --resume") + ")");
 }
 
 }  // namespace usv

@@ -1,7 +1,7 @@
 // Which command wrote a result folder, as told by its files: `usvbench figures`
 // picks the plotting script by it, and every command refuses an output folder
-// that holds another command's finished results (they would be mixed and partly
-// overwritten).
+// that holds another command's results, finished or not (they would be mixed
+// and partly overwritten, and the other command could no longer --resume).
 #pragma once
 
 #include <optional>
@@ -17,11 +17,21 @@ const char* result_kind_name(ResultKind k);  // "simulate", "reproduce", "montec
 // timing.csv; simulate: metrics.json + scenario.json. Nothing when none matches.
 std::optional<ResultKind> result_kind_of(const std::string& dir);
 
+// The command whose results dir holds, finished or not: result_kind_of, else the
+// files an unfinished run leaves: montecarlo runs.journal.csv; tune
+// tune.journal.csv; compare heldout_sweep.json or a controller's tune folder
+// (DIR/<name>/tune.journal.csv); reproduce runs/ (without a sweep journal).
+struct ClaimedKind {
+  ResultKind kind;
+  bool finished;
+};
+std::optional<ClaimedKind> claimed_result_kind(const std::string& dir);
+
 // As result_kind_of, InputError naming the folder when none matches (or it is not a folder).
 ResultKind detect_result_kind(const std::string& dir);
 
 // InputError (naming the folder and the other command) when dir holds the
-// finished results of a command other than `mine`.
+// results, finished or not, of a command other than `mine`.
 void refuse_other_results(const std::string& dir, ResultKind mine);
 
 }  // namespace usv
