@@ -92,9 +92,18 @@ TEST(StrictJson, NulByteInAKeyDoesNotCutTheMessage) {
 }
 
 TEST(StrictJson, FileReadingIsBoundedAndNamesTheFile) {
-  const std::string e = error_of([] { load_json_file("/dev/zero"); });
-  EXPECT_NE(e.find("/dev/zero"), std::string::npos) << e;
+  // A regular file beyond the bound (sparse: 65 MiB of zeros, no disk used).
+  const std::string big = (std::filesystem::temp_directory_path() /
+                           ("usvbench_big_" + std::to_string(::getpid()) + ".json")).string();
+  std::ofstream(big).close();
+  std::filesystem::resize_file(big, std::uintmax_t{65} << 20);
+  const std::string e = error_of([&] { load_json_file(big); });
+  std::filesystem::remove(big);
+  EXPECT_NE(e.find(big), std::string::npos) << e;
   EXPECT_NE(e.find("larger than 64 MiB"), std::string::npos) << e;
+  // A device (or FIFO, folder) is not read at all.
+  const std::string d = error_of([] { load_json_file("/dev/zero"); });
+  EXPECT_NE(d.find("/dev/zero: not a regular file"), std::string::npos) << d;
   EXPECT_NE(error_of([] { load_json_file("/nonexistent/x.json"); }).find("cannot open"), std::string::npos);
 }
 
