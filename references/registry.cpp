@@ -1,5 +1,7 @@
 #include "references/circle.hpp"
+#include "references/figure8.hpp"
 #include "references/straight.hpp"
+#include "references/waypoints.hpp"
 
 namespace usv {
 
@@ -13,6 +15,16 @@ const ReferenceRegistry& reference_registry() {
     r.add("circle", "x_d = cx + dir R sin(w t + phase), y_d = cy + R cos(w t + phase) (section 4.2)",
           [](const json& j, const std::string& path, const NoContext&) {
             return std::make_unique<CircleReference>(read_params<CircleParams>(j, path));
+          });
+    r.add("figure8",
+          "lemniscate of Gerono: x_d = cx + A sin(th), y_d = cy + B sin(th) cos(th), th = 2 pi t / period + phase",
+          [](const json& j, const std::string& path, const NoContext&) {
+            return std::make_unique<Figure8Reference>(read_params<Figure8Params>(j, path));
+          });
+    r.add("waypoints",
+          "C3 septic spline through [[x, y], ...] at a cruise speed (or one per leg), from and to rest or cruise",
+          [](const json& j, const std::string& path, const NoContext&) {
+            return std::make_unique<WaypointsReference>(read_waypoints_params(j, path));
           });
     return r;
   }();
