@@ -17,7 +17,9 @@ struct WaypointsParams {
   double speed = 8.0;              // cruise speed, m/s
   std::vector<double> leg_speeds;  // empty: every leg at `speed`; else one per leg, m/s
   std::string start = "rest";      // "rest" or "cruise" at P_0
-  std::string end = "rest";        // "rest": hold P_n; "cruise": continue straight
+  // "cruise" (default): continue straight on; "rest": stop at P_n and hold it, which an
+  // underactuated vessel cannot track (docs/scenario.md).
+  std::string end = "cruise";
   // waypoints is read and written by read_waypoints_params / to_json (a list of pairs).
   template <class Self, class V>
   static void visit(Self& self, V& v) {

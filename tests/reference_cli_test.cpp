@@ -79,8 +79,9 @@ TEST(ReferenceSweep, AVariableDrawsAWaypointCoordinateByIndex) {
 }
 
 // binn_ntsm + neso at the printed gains on the shipped scenarios: the run
-// finishes without divergence, the error settles into the 1 m band and stays
-// small over the last quarter (docs/scenario.md, "Figure-eight and waypoints").
+// finishes without divergence, the error settles into the 1 m band (and stays
+// in it: settling_time is defined) and the last quarter's RMS error is within
+// it (docs/scenario.md, "References: figure-eight and waypoints").
 TEST_F(CliTest, BinnNtsmTracksTheShippedFigure8AndWaypoints) {
   for (const char* name : {"figure8", "waypoints"}) {
     fs::path out;
@@ -89,8 +90,8 @@ TEST_F(CliTest, BinnNtsmTracksTheShippedFigure8AndWaypoints) {
     const json m = json::parse(read_text(out / "metrics.json"));
     EXPECT_FALSE(m["diverged"].get<bool>()) << name << m.dump();
     ASSERT_TRUE(m["settling_time"].is_number()) << name << m.dump();
-    EXPECT_LT(m["final_ep"].get<double>(), 0.5) << name << m.dump();
-    EXPECT_LT(m["rms_ep_steady"].get<double>(), 0.5) << name << m.dump();
+    EXPECT_LT(m["final_ep"].get<double>(), m["settling_band"].get<double>()) << name << m.dump();
+    EXPECT_LT(m["rms_ep_steady"].get<double>(), m["settling_band"].get<double>()) << name << m.dump();
   }
 }
 

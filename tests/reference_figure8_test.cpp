@@ -18,8 +18,10 @@ TEST(Figure8Reference, ImplicitEquationOfGeronoAndDerivatives) {
   const json s = {{"type", "figure8"}, {"cx", 40}, {"cy", -25}, {"A", 350}, {"B", 240}, {"period", 280}, {"phase", 0.7}};
   const auto r = make(s);
   const double w = 2 * 3.14159265358979323846 / 280;
-  // |x'''| <= A w^3, |y'''| <= 4 B w^3; |x''''| <= A w^4, |y''''| <= 8 B w^4.
-  const Bounds b{40 + 350 + 240, std::max(350.0, 4 * 240.0) * w * w * w, std::max(350.0, 8 * 240.0) * w * w * w * w};
+  // |x'''| <= A w^3, |y'''| <= 4 B w^3; |x''''| <= A w^4, |y''''| <= 8 B w^4; |x'''''| <= A w^5, |y'''''| <= 16 B w^5.
+  const double w3 = w * w * w;
+  const Bounds b{40 + 350 + 240, std::max(350.0, 4 * 240.0) * w3, std::max(350.0, 8 * 240.0) * w3 * w,
+                 std::max(350.0, 16 * 240.0) * w3 * w * w};
   std::mt19937_64 gen(19);
   std::uniform_real_distribution<double> T(-500.0, 1500.0);
   for (int i = 0; i < 200; ++i) {
@@ -27,8 +29,8 @@ TEST(Figure8Reference, ImplicitEquationOfGeronoAndDerivatives) {
     const RefPoint p = r->eval(t);
     const double X = (p.xd - 40) / 350, Y = (p.yd + 25) / 240;
     EXPECT_NEAR(X * X * X * X, X * X - Y * Y, 1e-13) << t;  // X^4 = X^2 - Y^2
-    expect_derivatives(*r, t, 0.5, b);
-    expect_derivatives(*r, t, 0.05, b);
+    expect_derivatives(*r, t, 0.5, b, true);
+    expect_derivatives(*r, t, 0.05, b, true);
   }
   // theta = phase at t = 0: x_d = cx + A sin(phase).
   EXPECT_NEAR(r->eval(0).xd, 40 + 350 * std::sin(0.7), 1e-12);

@@ -69,19 +69,23 @@ TEST(WaypointsReference, DerivativesAgainstFiniteDifferencesAtRandomTimesAndKnot
     for (const char* end : {"rest", "cruise"}) {
       const auto r = make(waypoints_section(start, end));
       const auto& t = dynamic_cast<const WaypointsReference&>(*r).knot_times();
-      const Bounds b = sampled_bounds(*r, t.front() - 20, t.back() + 20);
+      const Bounds b = sampled_bounds(*r, t.front() - 20, t.back() + 20, t);
       std::mt19937_64 gen(3);
       std::uniform_real_distribution<double> T(t.front() - 20, t.back() + 20);
-      for (int i = 0; i < 300; ++i) expect_derivatives(*r, T(gen), 0.01, b);
+      for (int i = 0; i < 300; ++i) {
+        const double s = T(gen);
+        expect_derivatives(*r, s, 0.01, b, away_from_knots(s, 0.02, t));
+        expect_derivatives(*r, s, 0.02, b, away_from_knots(s, 0.04, t));
+      }
       for (double tk : t)
-        for (double off : {-0.03, -0.007, 0.0, 0.007, 0.03}) expect_derivatives(*r, tk + off, 0.01, b);
+        for (double off : {-0.03, -0.007, 0.0, 0.007, 0.03}) expect_derivatives(*r, tk + off, 0.01, b, false);
     }
 }
 
 TEST(WaypointsReference, ThirdDerivativeHasNoJumpAtKnots) {
   const auto r = make(waypoints_section("rest", "cruise"));
   const auto& t = dynamic_cast<const WaypointsReference&>(*r).knot_times();
-  const Bounds b = sampled_bounds(*r, -1, t.back() + 1);
+  const Bounds b = sampled_bounds(*r, -1, t.back() + 1, t);
   for (double tk : t) {
     // Analytic values on both sides, 1 microsecond apart: without a jump they
     // differ by at most 1e-6 times the bound of the next derivative.
@@ -133,8 +137,8 @@ TEST(WaypointsReference, DefaultRoundNumbersOfTheDocs) {
   const auto r = make({{"type", "waypoints"}});
   const auto& t = dynamic_cast<const WaypointsReference&>(*r).knot_times();
   const double chords = 500 + std::hypot(300.0, 300.0) + 400 + std::hypot(400.0, 200.0) + 500;
-  EXPECT_NEAR(t.back(), chords / 8 + 500.0 / 8 + 500.0 / 8, 1e-9);  // first and last leg from and to rest
-  EXPECT_NEAR(t.back(), 408.93, 0.005);
+  EXPECT_NEAR(t.back(), chords / 8 + 500.0 / 8, 1e-9);  // the first leg from rest
+  EXPECT_NEAR(t.back(), 346.43, 0.005);
   double vmax = 0, amax = 0, rmin = 1e300;
   for (double s = 0; s <= t.back(); s += 0.01) {
     const RefPoint q = r->eval(s);
@@ -145,7 +149,7 @@ TEST(WaypointsReference, DefaultRoundNumbersOfTheDocs) {
   }
   EXPECT_NEAR(vmax, 10.1, 0.05);
   EXPECT_NEAR(amax, 0.28, 0.005);
-  EXPECT_NEAR(rmin, 222, 0.5);
+  EXPECT_NEAR(rmin, 203.5, 0.5);
 }
 
 std::string error_of(const json& section) {
