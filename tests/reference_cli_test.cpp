@@ -37,6 +37,8 @@ TEST_F(CliTest, BadWaypointInputExits2NamingTheKey) {
   expect_bad_input(s, {t, "reference.speed=0"}, {"reference.speed: must be > 0"});
   expect_bad_input(s, {t, "reference.leg_speeds=[1,2]"}, {"reference.leg_speeds: must have one entry per leg"});
   expect_bad_input(s, {t, "reference.end=drift"}, {"reference.end"});
+  // After a type change the list is the default, not in the file: an index cannot reach it.
+  expect_bad_input(s, {t, "reference.waypoints.2.0=15"}, {"reference.waypoints: must be an array of [x, y] pairs"});
   expect_bad_input(s, {"reference.type=figure8", "reference.period=-3"}, {"reference.period: must be > 0"});
 }
 
