@@ -159,7 +159,9 @@ RefPoint WaypointsReference::eval(double t) const {
     r.yd = E[1] + r.yd1 * dt;
     return r;
   }
-  const std::size_t k = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+  // t_0 <= t < t_n here, so k is in [0, n-1]; the min keeps a NaN t (no comparison holds) in range.
+  const std::size_t k = std::min(
+      static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1, seg_.size() - 1);
   const Segment& g = seg_[k];
   const double s = (t - t_[k]) * g.inv_h;
   const double i1 = g.inv_h, i2 = i1 * i1, i3 = i2 * i1;

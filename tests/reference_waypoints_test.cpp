@@ -206,5 +206,12 @@ TEST(WaypointsReference, ResolvedSectionReadsBackToTheSameTrajectory) {
   }
 }
 
+// A NaN time (a diverged integration) reads inside the segments, not past them.
+TEST(WaypointsReference, NanTimeGivesNanNotAnOutOfRangeRead) {
+  const RefPoint p = make({{"type", "waypoints"}})->eval(std::nan(""));
+  EXPECT_TRUE(std::isnan(p.xd));
+  EXPECT_TRUE(std::isnan(p.yd3));
+}
+
 }  // namespace
 }  // namespace usv
