@@ -66,10 +66,6 @@ target_link_libraries(usvbench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
                       NLopt::nlopt OpenMP::OpenMP_CXX)
 target_compile_options(usvbench_core PRIVATE ${USV_WARNINGS})
 target_compile_definitions(usvbench_core PUBLIC USVBENCH_PYTHON="/usr/bin/python3")
-# The data folder of a build tree is its source tree (core/data_dir.cpp); only
-# that file depends on where the tree is checked out.
-set_source_files_properties(core/data_dir.cpp PROPERTIES
-  COMPILE_DEFINITIONS USVBENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # The command line: cli/main.cpp (main, dispatch, exit codes) and one cli/commands_*.cpp
 # per group of subcommands; usvbench and usvbench-mpi both compile all of them.
@@ -112,3 +108,6 @@ endif()
 if(USVBENCH_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Install rules, the exported CMake package and the Debian packages.
+include(cmake/install.cmake)

@@ -29,3 +29,5 @@ if(TARGET usvbench-mpi)
   add_dependencies(usvbench_tests usvbench-mpi)
 endif()
 set_source_files_properties(test_paths.cpp PROPERTIES COMPILE_DEFINITIONS "${USV_TEST_PATHS}")
+# cmake --install, find_package(usvbench) and cpack -G DEB (tests/install/).
+add_subdirectory(install)

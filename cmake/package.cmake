@@ -1,0 +1,33 @@
+# Debian packages: `cpack -G DEB` in the build folder (docs/install.md) makes
+#   usvbench      bin/usvbench and share/usvbench (the runtime component)
+#   usvbench-mpi  bin/usvbench-mpi (when it is built)
+#   usvbench-dev  the library, its headers and the CMake package files
+# installed under /usr. The Depends are Debian's packages of the shared
+# libraries the executables load (tests/install/deb_test.sh checks every
+# NEEDED entry against them) and of the plotting scripts' Python modules.
+set(CPACK_PACKAGE_NAME usvbench)
+set(CPACK_PACKAGE_VENDOR "usvbench")
+set(CPACK_PACKAGE_CONTACT "usvbench maintainers <usvbench@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Trajectory-tracking control of underactuated surface vessels: reproduction, Monte Carlo, tuning")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+
+set(CPACK_COMPONENTS_ALL runtime dev)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME usvbench)
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS
+    "libc6, libstdc++6, libgcc-s1, libgomp1, libnlopt0, python3, python3-numpy, python3-matplotlib")
+set(CPACK_DEBIAN_DEV_PACKAGE_NAME usvbench-dev)
+set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
+    "usvbench (= ${PROJECT_VERSION}), g++, cmake, libeigen3-dev, nlohmann-json3-dev, libnlopt-dev")
+if(TARGET usvbench-mpi)
+  list(APPEND CPACK_COMPONENTS_ALL mpi)
+  set(CPACK_DEBIAN_MPI_PACKAGE_NAME usvbench-mpi)
+  set(CPACK_DEBIAN_MPI_PACKAGE_DEPENDS
+      "usvbench (= ${PROJECT_VERSION}), libc6, libstdc++6, libgcc-s1, libgomp1, libnlopt0, libopenmpi3, openmpi-bin")
+endif()
+include(CPack)

@@ -1,0 +1,49 @@
+#!/bin/bash
+# cpack -G DEB, then unpacks the packages into a temporary root (dpkg-deb -x)
+# and runs ROOT/usr/bin/usvbench reproduce from there. Every shared library the
+# executables load must come from a package in their Depends.
+# usage: deb_test.sh BUILD_DIR
+. "$(dirname "$0")/common.sh"
+BUILD=$(realpath "$1")
+
+(cd "$TMP" && cpack --config "$BUILD/CPackConfig.cmake" -G DEB -B "$TMP/pkg") >"$TMP/cpack.log" 2>&1 ||
+  { cat "$TMP/cpack.log" >&2; fail "cpack -G DEB"; }
+debs=("$TMP"/pkg/usvbench_*.deb)
+[ -f "${debs[0]}" ] || fail "no usvbench_*.deb in $TMP/pkg: $(ls "$TMP/pkg")"
+expect_file "$TMP"/pkg/usvbench-dev_*.deb
+ROOT=$TMP/root
+for d in "$TMP"/pkg/*.deb; do dpkg-deb -x "$d" "$ROOT"; done
+expect_file "$ROOT/usr/bin/usvbench" "$ROOT/usr/share/usvbench/scenarios/paper_straight.json" \
+  "$ROOT/usr/lib/libusvbench.a" "$ROOT/usr/lib/cmake/usvbench/usvbenchConfig.cmake"
+
+# needed_packages BINARY: the Debian packages of its NEEDED libraries.
+needed_packages() {
+  local lib path
+  for lib in $(readelf -d "$1" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'); do
+    path=$(ldconfig -p | awk -v l="$lib" '$1 == l && /x86-64/ {print $NF; exit}')
+    [ -n "$path" ] || fail "$1 needs $lib, which ldconfig does not know"
+    dpkg -S "$(realpath "$path")" 2>/dev/null | head -1 | cut -d: -f1 ||
+      dpkg -S "$path" | head -1 | cut -d: -f1
+  done
+}
+check_depends() {  # check_depends DEB BINARY
+  local depends
+  depends=$(dpkg-deb -f "$1" Depends)
+  for pkg in $(needed_packages "$2"); do
+    echo "$depends" | tr ',' '\n' | sed 's/ *(.*//; s/^ *//' | grep -qx "$pkg" ||
+      fail "$(basename "$1"): $2 needs a library of $pkg, not in Depends: $depends"
+  done
+}
+check_depends "${debs[0]}" "$ROOT/usr/bin/usvbench"
+if [ -x "$BUILD/usvbench-mpi" ]; then
+  mpideb=("$TMP"/pkg/usvbench-mpi_*.deb)
+  [ -f "${mpideb[0]}" ] || fail "usvbench-mpi is built but not packaged"
+  check_depends "${mpideb[0]}" "$ROOT/usr/bin/usvbench-mpi"
+fi
+
+mkdir "$TMP/work"
+cd "$TMP/work"
+"$ROOT/usr/bin/usvbench" reproduce --out rep --no-figures --t-final 2 --threads 2 >rep.log 2>&1 ||
+  { cat rep.log >&2; fail "reproduce from the unpacked package"; }
+expect_file rep/claims.json
+echo "deb_test: OK ($(du -sk "$TMP/pkg" | cut -f1) KiB of packages: $(cd "$TMP/pkg" && ls ./*.deb | xargs -n1 basename | tr '\n' ' '))"

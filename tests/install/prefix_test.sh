@@ -1,0 +1,80 @@
+#!/bin/bash
+# Installs the build tree into a temporary prefix, moves the prefix, and runs
+# reproduce, montecarlo and tune from it in a working directory outside both
+# trees. Checks that the installed executables hold no path of the source or
+# build tree and that their data come from the prefix.
+# usage: prefix_test.sh SOURCE_DIR BUILD_DIR
+. "$(dirname "$0")/common.sh"
+SRC=$(realpath "$1")
+BUILD=$(realpath "$2")
+
+install_prefix "$BUILD" "$TMP/p1"
+# A prefix is relocatable: nothing in it may depend on where it was installed.
+mv "$TMP/p1" "$TMP/prefix"
+P=$TMP/prefix
+D=$P/share/usvbench
+expect_file "$P/bin/usvbench" "$P/lib/libusvbench.a" "$P/include/usvbench/core/data_dir.hpp" \
+  "$P/include/usvbench/experiments/run/run.hpp" "$P/include/usvbench/controllers/controller.hpp" \
+  "$P/lib/cmake/usvbench/usvbenchConfig.cmake" "$P/lib/cmake/usvbench/usvbenchConfigVersion.cmake" \
+  "$P/lib/cmake/usvbench/usvbenchTargets.cmake" "$D/scenarios/paper_straight.json" \
+  "$D/sweeps/paper_straight_mc.json" "$D/tuning/paper_straight_binn_ntsm.json" \
+  "$D/analysis/plot_reproduction.py" "$D/analysis/plot_common.py"
+for f in "$SRC"/scenarios/*.json "$SRC"/sweeps/*.json "$SRC"/tuning/*.json "$SRC"/analysis/*.py; do
+  rel=${f#"$SRC"/}
+  cmp -s "$f" "$D/$rel" || fail "$D/$rel differs from the source tree's $rel"
+done
+[ ! -e "$D/analysis/metrics.cpp" ] || fail "C++ sources installed in $D/analysis"
+[ ! -e "$P/include/usvbench/experiments/exec/mpi" ] || fail "usvbench-mpi's headers installed without its library"
+
+bins=("$P/bin/usvbench")
+[ -x "$BUILD/usvbench-mpi" ] && bins+=("$P/bin/usvbench-mpi")
+for b in "${bins[@]}"; do
+  [ -x "$b" ] || fail "not executable: $b"
+  for tree in "$SRC" "$BUILD"; do
+    ! grep -q -F -a "$tree" "$b" || fail "$b contains the path $tree"
+  done
+done
+
+# The data are the prefix's: an edit to the installed scenario (output every
+# 0.02 s instead of 0.01 s) shows in the reproduction's resolved scenario; the
+# source tree's copy is untouched.
+/usr/bin/python3 - "$D/scenarios/paper_straight.json" <<'PY'
+import json, sys
+p = sys.argv[1]
+j = json.load(open(p))
+assert j["simulation"]["output_interval"] == 0.01, j["simulation"]
+j["simulation"]["output_interval"] = 0.02
+json.dump(j, open(p, "w"), indent=2)
+PY
+
+mkdir "$TMP/work"
+cd "$TMP/work"
+"$P/bin/usvbench" reproduce --out rep --no-figures --t-final 2 --threads 2 >rep.log 2>&1 ||
+  { cat rep.log >&2; fail "reproduce from the prefix"; }
+expect_file rep/claims.json
+interval() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["simulation"]["output_interval"])' "$1"; }
+[ "$(interval rep/runs/straight/binn_ntsm/scenario.json)" = 0.02 ] || fail "reproduce did not read the prefix's scenarios/"
+[ "$(interval rep/runs/circle/binn_ntsm/scenario.json)" = 0.01 ] || fail "reproduce's circle run has another interval"
+
+"$P/bin/usvbench" montecarlo "$D/sweeps/paper_straight_mc.json" --runs 2 --out mc --no-figures --threads 2 \
+  >mc.log 2>&1 || { cat mc.log >&2; fail "montecarlo from the prefix"; }
+expect_file mc/runs.csv mc/summary.json
+configs=$(/usr/bin/python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["configurations"]))' \
+  "$D/sweeps/paper_straight_mc.json")
+rows=$(($(wc -l <mc/runs.csv) - 1))
+[ "$rows" -eq $((2 * configs)) ] || fail "montecarlo: $rows rows in runs.csv, expected 2 runs x $configs configurations"
+
+"$P/bin/usvbench" tune "$D/tuning/paper_straight_binn_ntsm.json" --budget 2 --set simulation.t_final=2 \
+  --out tune --no-figures --threads 2 >tune.log 2>&1 || { cat tune.log >&2; fail "tune from the prefix"; }
+expect_file tune/history.csv tune/best.json
+# docs/tuning.md: the start evaluation comes on top of the budget.
+evals=$(($(wc -l <tune/history.csv) - 1))
+[ "$evals" -eq 3 ] || fail "tune: $evals rows in history.csv, expected the start and the budget 2"
+
+# The environment override wins, and a folder without scenarios/ is bad input naming it.
+rc=0
+USVBENCH_DATA_DIR="$TMP/work" "$P/bin/usvbench" reproduce --out bad --no-figures --t-final 1 >bad.log 2>&1 || rc=$?
+[ "$rc" -eq 2 ] || { cat bad.log >&2; fail "USVBENCH_DATA_DIR without scenarios/: exit $rc, expected 2"; }
+grep -q "USVBENCH_DATA_DIR" bad.log || fail "the message does not name USVBENCH_DATA_DIR: $(cat bad.log)"
+[ ! -e bad ] || fail "a bad USVBENCH_DATA_DIR left an output folder"
+echo "prefix_test: OK ($(du -sk "$P" | cut -f1) KiB installed)"
