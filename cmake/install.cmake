@@ -11,6 +11,10 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# Installing and packaging take what is built and build nothing: cpack would
+# otherwise build every target (its preinstall step) inside the install tests.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+
 set(USV_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/usvbench)
 set(USV_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/usvbench)
 set(USV_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/usvbench)
