@@ -3,10 +3,12 @@
 # reproduce, montecarlo and tune from it in a working directory outside both
 # trees. Checks that the installed executables hold no path of the source or
 # build tree and that their data come from the prefix.
-# usage: prefix_test.sh SOURCE_DIR BUILD_DIR
+# usage: prefix_test.sh SOURCE_DIR BUILD_DIR [MPIRUN...]  (MPIRUN: runs bin/usvbench-mpi too)
 . "$(dirname "$0")/common.sh"
 SRC=$(realpath "$1")
 BUILD=$(realpath "$2")
+shift 2
+MPIRUN="$*"
 
 install_prefix "$BUILD" "$TMP/p1"
 # A prefix is relocatable: nothing in it may depend on where it was installed.
@@ -28,11 +30,21 @@ done
 
 bins=("$P/bin/usvbench")
 [ -x "$BUILD/usvbench-mpi" ] && bins+=("$P/bin/usvbench-mpi")
+# A data path compiled in would be the tree's folder as a string of its own,
+# or one of its data folders. (Source file names alone may be there: the
+# sanitisers keep them for their reports.)
 for b in "${bins[@]}"; do
   [ -x "$b" ] || fail "not executable: $b"
-  for tree in "$SRC" "$BUILD"; do
-    ! grep -q -F -a "$tree" "$b" || fail "$b contains the path $tree"
-  done
+  /usr/bin/python3 - "$b" "$SRC" "$BUILD" <<'PY' || fail "$b has a path of the source or build tree compiled in"
+import sys
+exe, trees = sys.argv[1], sys.argv[2:]
+data = open(exe, "rb").read()
+for t in trees:
+    for form in (t + "\0", t + "/\0", t + "/share", t + "/scenarios", t + "/sweeps", t + "/tuning", t + "/analysis/plot"):
+        if form.encode() in data:
+            print(f"{exe}: contains {form!r}", file=sys.stderr)
+            sys.exit(1)
+PY
 done
 
 # The data are the prefix's: an edit to the installed scenario (output every
@@ -47,29 +59,58 @@ j["simulation"]["output_interval"] = 0.02
 json.dump(j, open(p, "w"), indent=2)
 PY
 
+# The runs, from a working directory outside both trees. Where a private mount
+# namespace is allowed (root, CAP_SYS_ADMIN), the source and build trees are
+# covered by empty file systems for them, so nothing of either can be read.
 mkdir "$TMP/work"
 cd "$TMP/work"
-"$P/bin/usvbench" reproduce --out rep --no-figures --t-final 2 --threads 2 >rep.log 2>&1 ||
-  { cat rep.log >&2; fail "reproduce from the prefix"; }
+cat >runs.sh <<EOF
+set -e
+"$P/bin/usvbench" reproduce --out rep --no-figures --t-final 2 --threads 2 >rep.log 2>&1 || { cat rep.log; exit 11; }
+"$P/bin/usvbench" montecarlo "$D/sweeps/paper_straight_mc.json" --runs 2 --out mc --no-figures --threads 2 \
+  >mc.log 2>&1 || { cat mc.log; exit 12; }
+"$P/bin/usvbench" tune "$D/tuning/paper_straight_binn_ntsm.json" --budget 2 --set simulation.t_final=2 \
+  --out tune --no-figures --threads 2 >tune.log 2>&1 || { cat tune.log; exit 13; }
+# The plotting scripts: the prefix's analysis/*.py, started as /usr/bin/python3 SCRIPT.
+"$P/bin/usvbench" figures mc >fig.log 2>&1 || { cat fig.log; exit 14; }
+EOF
+# Deeper path first: covering a tree also hides a tree inside it.
+mapfile -t hide < <(printf '%s\n' "$SRC" "$BUILD" | awk '{print length, $0}' | sort -rn | cut -d' ' -f2-)
+if unshare -m --propagation private sh -c 'mount -t tmpfs tmpfs "$1"' _ "$TMP/work" 2>/dev/null; then
+  rc=0
+  unshare -m --propagation private bash -c 'for d in "${@:2}"; do mount -t tmpfs tmpfs "$d" || exit 10; done
+    [ ! -e "$2/CMakeLists.txt" ] || exit 10; exec bash "$1"' _ "$TMP/work/runs.sh" "${hide[@]}" || rc=$?
+  [ "$rc" -eq 0 ] || fail "the runs from the prefix with ${hide[*]} hidden: exit $rc"
+  echo "prefix_test: ran with ${hide[*]} hidden"
+else
+  echo "prefix_test: no private mount namespace here; the source and build trees stay visible"
+  rc=0
+  bash runs.sh || rc=$?
+  [ "$rc" -eq 0 ] || fail "the runs from the prefix: exit $rc"
+fi
+
 expect_file rep/claims.json
 interval() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["simulation"]["output_interval"])' "$1"; }
 [ "$(interval rep/runs/straight/binn_ntsm/scenario.json)" = 0.02 ] || fail "reproduce did not read the prefix's scenarios/"
 [ "$(interval rep/runs/circle/binn_ntsm/scenario.json)" = 0.01 ] || fail "reproduce's circle run has another interval"
 
-"$P/bin/usvbench" montecarlo "$D/sweeps/paper_straight_mc.json" --runs 2 --out mc --no-figures --threads 2 \
-  >mc.log 2>&1 || { cat mc.log >&2; fail "montecarlo from the prefix"; }
-expect_file mc/runs.csv mc/summary.json
+expect_file mc/runs.csv mc/summary.json mc/figures/*.png
 configs=$(/usr/bin/python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["configurations"]))' \
   "$D/sweeps/paper_straight_mc.json")
 rows=$(($(wc -l <mc/runs.csv) - 1))
 [ "$rows" -eq $((2 * configs)) ] || fail "montecarlo: $rows rows in runs.csv, expected 2 runs x $configs configurations"
 
-"$P/bin/usvbench" tune "$D/tuning/paper_straight_binn_ntsm.json" --budget 2 --set simulation.t_final=2 \
-  --out tune --no-figures --threads 2 >tune.log 2>&1 || { cat tune.log >&2; fail "tune from the prefix"; }
 expect_file tune/history.csv tune/best.json
 # docs/tuning.md: the start evaluation comes on top of the budget.
 evals=$(($(wc -l <tune/history.csv) - 1))
 [ "$evals" -eq 3 ] || fail "tune: $evals rows in history.csv, expected the start and the budget 2"
+
+# usvbench-mpi from the prefix, on two ranks: the same runs.csv as one process.
+if [ -n "$MPIRUN" ]; then
+  $MPIRUN -n 2 "$P/bin/usvbench-mpi" montecarlo "$D/sweeps/paper_straight_mc.json" --runs 2 --out mpi \
+    --no-figures --threads 1 >mpi.log 2>&1 || { cat mpi.log >&2; fail "usvbench-mpi from the prefix"; }
+  cmp mpi/runs.csv mc/runs.csv || fail "usvbench-mpi's runs.csv differs from usvbench's"
+fi
 
 # The environment override wins, and a folder without scenarios/ is bad input naming it.
 rc=0
