@@ -17,6 +17,7 @@ set(USV_CONSUMER_ARGS -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DCMAKE_BUILD_T
 add_test(NAME Install.ConsumerFindsPackage
          COMMAND bash ${USV_INSTALL_TESTS}/consumer_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
                  ${USV_CONSUMER_ARGS})
-add_test(NAME Install.DebianPackageRuns COMMAND bash ${USV_INSTALL_TESTS}/deb_test.sh ${PROJECT_BINARY_DIR})
+add_test(NAME Install.DebianPackageRuns COMMAND bash ${USV_INSTALL_TESTS}/deb_test.sh ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR})
 set_tests_properties(Install.PrefixRunsReproduceMontecarloTune Install.ConsumerFindsPackage
                      Install.DebianPackageRuns PROPERTIES TIMEOUT 600 LABELS install)

@@ -1,10 +1,12 @@
 #!/bin/bash
 # cpack -G DEB, then unpacks the packages into a temporary root (dpkg-deb -x)
-# and runs ROOT/usr/bin/usvbench reproduce from there. Every shared library the
+# and runs ROOT/usr/bin/usvbench reproduce from there, with the source and
+# build trees hidden where that is allowed (run_without_trees, common.sh). Every shared library the
 # executables load must come from a package in their Depends.
-# usage: deb_test.sh BUILD_DIR
+# usage: deb_test.sh SOURCE_DIR BUILD_DIR
 . "$(dirname "$0")/common.sh"
-BUILD=$(realpath "$1")
+SRC=$(realpath "$1")
+BUILD=$(realpath "$2")
 
 (cd "$TMP" && cpack --config "$BUILD/CPackConfig.cmake" -G DEB -B "$TMP/pkg") >"$TMP/cpack.log" 2>&1 ||
   { cat "$TMP/cpack.log" >&2; fail "cpack -G DEB"; }
@@ -43,7 +45,9 @@ fi
 
 mkdir "$TMP/work"
 cd "$TMP/work"
-"$ROOT/usr/bin/usvbench" reproduce --out rep --no-figures --t-final 2 --threads 2 >rep.log 2>&1 ||
-  { cat rep.log >&2; fail "reproduce from the unpacked package"; }
-expect_file rep/claims.json
+cat >runs.sh <<EOF
+"$ROOT/usr/bin/usvbench" reproduce --out rep --no-figures --t-final 2 --threads 2 >rep.log 2>&1 || { cat rep.log; exit 11; }
+EOF
+run_without_trees runs.sh "$SRC" "$BUILD"
+expect_file rep/claims.json rep/runs/straight/binn_ntsm/metrics.json
 echo "deb_test: OK ($(du -sk "$TMP/pkg" | cut -f1) KiB of packages: $(cd "$TMP/pkg" && ls ./*.deb | xargs -n1 basename | tr '\n' ' '))"

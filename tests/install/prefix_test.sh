@@ -59,9 +59,8 @@ j["simulation"]["output_interval"] = 0.02
 json.dump(j, open(p, "w"), indent=2)
 PY
 
-# The runs, from a working directory outside both trees. Where a private mount
-# namespace is allowed (root, CAP_SYS_ADMIN), the source and build trees are
-# covered by empty file systems for them, so nothing of either can be read.
+# The runs, from a working directory outside both trees, with both trees
+# hidden where that is allowed (run_without_trees, common.sh).
 mkdir "$TMP/work"
 cd "$TMP/work"
 cat >runs.sh <<EOF
@@ -74,20 +73,7 @@ set -e
 # The plotting scripts: the prefix's analysis/*.py, started as /usr/bin/python3 SCRIPT.
 "$P/bin/usvbench" figures mc >fig.log 2>&1 || { cat fig.log; exit 14; }
 EOF
-# Deeper path first: covering a tree also hides a tree inside it.
-mapfile -t hide < <(printf '%s\n' "$SRC" "$BUILD" | awk '{print length, $0}' | sort -rn | cut -d' ' -f2-)
-if unshare -m --propagation private sh -c 'mount -t tmpfs tmpfs "$1"' _ "$TMP/work" 2>/dev/null; then
-  rc=0
-  unshare -m --propagation private bash -c 'for d in "${@:2}"; do mount -t tmpfs tmpfs "$d" || exit 10; done
-    [ ! -e "$2/CMakeLists.txt" ] || exit 10; exec bash "$1"' _ "$TMP/work/runs.sh" "${hide[@]}" || rc=$?
-  [ "$rc" -eq 0 ] || fail "the runs from the prefix with ${hide[*]} hidden: exit $rc"
-  echo "prefix_test: ran with ${hide[*]} hidden"
-else
-  echo "prefix_test: no private mount namespace here; the source and build trees stay visible"
-  rc=0
-  bash runs.sh || rc=$?
-  [ "$rc" -eq 0 ] || fail "the runs from the prefix: exit $rc"
-fi
+run_without_trees runs.sh "$SRC" "$BUILD"
 
 expect_file rep/claims.json
 interval() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["simulation"]["output_interval"])' "$1"; }
