@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.hpp"
+#include "core/data_dir.hpp"
 #include "core/interrupt.hpp"
 #include "core/io.hpp"
 #include "core/params.hpp"
@@ -51,6 +52,7 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
   usv::install_interrupt_handlers();
   try {
     usv::set_progress_mode(usv::parse_progress_mode(progress_opt));
+    usv::check_data_dir_override();  // a bad USVBENCH_DATA_DIR stops every command before it writes
     for (const auto& c : commands)  // exactly one subcommand is parsed (require_subcommand(1))
       if (c->parsed()) return c->run();
   } catch (const usv::Interrupted& e) {

@@ -75,6 +75,10 @@ const std::string& data_dir() {
   return dir;
 }
 
+void check_data_dir_override() {
+  if (const char* env = std::getenv("USVBENCH_DATA_DIR"); env && *env) data_dir();
+}
+
 std::string data_path(const std::string& rel) { return data_dir() + "/" + rel; }
 
 }  // namespace usv

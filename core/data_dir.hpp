@@ -17,6 +17,10 @@ namespace usv {
 // folders it looked in when none holds scenarios/.
 const std::string& data_dir();
 
+// When USVBENCH_DATA_DIR is set, decides the data folder now (InputError if it
+// holds no scenarios/), so that a command refuses it before writing anything.
+void check_data_dir_override();
+
 // The path of `rel` (e.g. "scenarios/paper_straight.json") in the data folder.
 std::string data_path(const std::string& rel);
 

@@ -96,10 +96,11 @@ void update_report(const std::string& dir, const std::vector<std::string>& files
 }
 
 FigureDraw draw_one(ResultKind kind, const std::string& dir, bool hint) {
-  std::vector<std::string> argv = {USVBENCH_PYTHON, data_path(std::string("analysis/") + script_of(kind)),
-                                   dir};
+  std::vector<std::string> argv;
   FigureDraw out;
   try {
+    // Inside the try: a missing data folder is a figure failure, after complete results.
+    argv = {USVBENCH_PYTHON, data_path(std::string("analysis/") + script_of(kind)), dir};
     if (kind == ResultKind::compare)
       for (auto& n : compare_names(dir)) argv.push_back(std::move(n));
     std::error_code lec;

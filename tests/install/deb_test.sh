@@ -50,4 +50,4 @@ cat >runs.sh <<EOF
 EOF
 run_without_trees runs.sh "$SRC" "$BUILD"
 expect_file rep/claims.json rep/runs/straight/binn_ntsm/metrics.json
-echo "deb_test: OK ($(du -sk "$TMP/pkg" | cut -f1) KiB of packages: $(cd "$TMP/pkg" && ls ./*.deb | xargs -n1 basename | tr '\n' ' '))"
+echo "deb_test: OK; packages (KiB): $(cd "$TMP/pkg" && du -k ./*.deb | sed 's|\./||' | tr '\t\n' '  ')"

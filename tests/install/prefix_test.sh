@@ -104,4 +104,19 @@ USVBENCH_DATA_DIR="$TMP/work" "$P/bin/usvbench" reproduce --out bad --no-figures
 [ "$rc" -eq 2 ] || { cat bad.log >&2; fail "USVBENCH_DATA_DIR without scenarios/: exit $rc, expected 2"; }
 grep -q "USVBENCH_DATA_DIR" bad.log || fail "the message does not name USVBENCH_DATA_DIR: $(cat bad.log)"
 [ ! -e bad ] || fail "a bad USVBENCH_DATA_DIR left an output folder"
+# Also for a command that needs the data folder only for its figures, at the end.
+rc=0
+USVBENCH_DATA_DIR="$TMP/work" "$P/bin/usvbench" montecarlo "$D/sweeps/paper_straight_mc.json" --runs 1 \
+  --out bad >bad.log 2>&1 || rc=$?
+[ "$rc" -eq 2 ] && [ ! -e bad ] || { cat bad.log >&2; fail "montecarlo, bad USVBENCH_DATA_DIR: exit $rc, or left bad/"; }
+
+# An executable copied away from its data: the results are complete, and the
+# figures' warning names the folders it looked in and USVBENCH_DATA_DIR.
+mkdir lone
+cp "$P/bin/usvbench" lone/
+lone/usvbench montecarlo "$D/sweeps/paper_straight_mc.json" --runs 1 --out alone --threads 2 >alone.log 2>&1 ||
+  { cat alone.log >&2; fail "montecarlo by a lone executable"; }
+expect_file alone/runs.csv alone/summary.json alone/report.md
+grep -q "figures not drawn: cannot find the usvbench data folder.*USVBENCH_DATA_DIR" alone.log ||
+  fail "a lone executable's figures: $(cat alone.log)"
 echo "prefix_test: OK ($(du -sk "$P" | cut -f1) KiB installed)"
