@@ -17,17 +17,28 @@ set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 
+# The packages of the shared libraries: computed with their versions by
+# dpkg-shlibdeps (dpkg-dev), which also finds those a build adds (the
+# sanitiser runtimes of -DUSVBENCH_SANITIZE=ON); named here without it.
+find_program(USV_DPKG_SHLIBDEPS dpkg-shlibdeps)
+if(USV_DPKG_SHLIBDEPS)
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+  set(USV_DEB_LIBS "")
+  set(USV_DEB_MPI_LIBS "")
+else()
+  set(USV_DEB_LIBS "libc6, libstdc++6, libgcc-s1, libgomp1, libnlopt0, ")
+  set(USV_DEB_MPI_LIBS "libopenmpi3, ")
+endif()
+
 set(CPACK_COMPONENTS_ALL runtime dev)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME usvbench)
-set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS
-    "libc6, libstdc++6, libgcc-s1, libgomp1, libnlopt0, python3, python3-numpy, python3-matplotlib")
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "${USV_DEB_LIBS}python3, python3-numpy, python3-matplotlib")
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME usvbench-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
     "usvbench (= ${PROJECT_VERSION}), g++, cmake, libeigen3-dev, nlohmann-json3-dev, libnlopt-dev")
 if(TARGET usvbench-mpi)
   list(APPEND CPACK_COMPONENTS_ALL mpi)
   set(CPACK_DEBIAN_MPI_PACKAGE_NAME usvbench-mpi)
-  set(CPACK_DEBIAN_MPI_PACKAGE_DEPENDS
-      "usvbench (= ${PROJECT_VERSION}), libc6, libstdc++6, libgcc-s1, libgomp1, libnlopt0, libopenmpi3, openmpi-bin")
+  set(CPACK_DEBIAN_MPI_PACKAGE_DEPENDS "usvbench (= ${PROJECT_VERSION}), ${USV_DEB_LIBS}${USV_DEB_MPI_LIBS}openmpi-bin")
 endif()
 include(CPack)

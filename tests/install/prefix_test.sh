@@ -31,11 +31,13 @@ done
 bins=("$P/bin/usvbench")
 [ -x "$BUILD/usvbench-mpi" ] && bins+=("$P/bin/usvbench-mpi")
 # A data path compiled in would be the tree's folder as a string of its own,
-# or one of its data folders. (Source file names alone may be there: the
-# sanitisers keep them for their reports.)
+# or one of its data folders, outside the debug information (which names the
+# build folder in a RelWithDebInfo build). Source file names alone may be
+# there: the sanitisers keep them for their reports.
 for b in "${bins[@]}"; do
   [ -x "$b" ] || fail "not executable: $b"
-  /usr/bin/python3 - "$b" "$SRC" "$BUILD" <<'PY' || fail "$b has a path of the source or build tree compiled in"
+  strip --strip-debug -o "$TMP/stripped" "$b" || fail "strip --strip-debug $b"
+  /usr/bin/python3 - "$TMP/stripped" "$SRC" "$BUILD" <<'PY' || fail "$b has a path of the source or build tree compiled in"
 import sys
 exe, trees = sys.argv[1], sys.argv[2:]
 data = open(exe, "rb").read()
