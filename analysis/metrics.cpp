@@ -2,10 +2,6 @@
 
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace usv {
 
 namespace {
@@ -30,53 +26,15 @@ inline void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
     g[ext[i]] = sq(s.tau_d_hat[i] - s.tau_d[i]);
     g[lumped[i]] = sq(s.tau_d_lumped[i]);
   }
-  for (int k = kIntegrals; k < kPadded; ++k) g[k] = 0.0;
 }
 
-#if defined(__SSE2__)
-// The same integrands, built as the 9 packets of the Integral order (the same
-// operations per entry, so bit for bit the scalar ones) and kept in registers:
-// no store and reload of a node array between building and integrating.
-inline void MetricsAccumulator::integrate(const StepInfo& s, double e2, double hh, bool first) {
-  static_assert(kPadded == 18 && kIae == 0 && kIse == 1 && kIaeUe == 2 && kEffortU == 4 && kDistErrU == 6 &&
-                    kDistErrExtU == 8 && kDistSqU == 10 && kDistErrR == 12 && kDistSqR == 14 && kItae == 16,
-                "the packets below follow the Integral order");
-  constexpr int kPackets = kPadded / 2;
-  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-  const __m128d hat = _mm_loadu_pd(s.tau_d_hat.data());        // channels u, v
-  const __m128d lump = _mm_loadu_pd(s.tau_d_lumped.data());
-  const __m128d d_err = _mm_sub_pd(hat, lump);
-  const __m128d d_ext = _mm_sub_pd(hat, _mm_loadu_pd(s.tau_d.data()));
-  const __m128d tau = _mm_set_pd(s.tau[2], s.tau[0]);
-  const __m128d r_err = _mm_sub_pd(_mm_set1_pd(s.tau_d_hat[2]), _mm_set_pd(s.tau_d[2], s.tau_d_lumped[2]));
-  const __m128d g[kPackets] = {
-      _mm_set_pd(e2, s.ep),                                                        // kIae, kIse
-      _mm_and_pd(_mm_set_pd(s.ve, s.ue), abs_mask),                                // kIaeUe, kIaeVe
-      _mm_mul_pd(tau, tau),                                                        // kEffortU, kEffortR
-      _mm_mul_pd(d_err, d_err),                                                    // kDistErrU, kDistErrV
-      _mm_mul_pd(d_ext, d_ext),                                                    // kDistErrExtU, kDistErrExtV
-      _mm_mul_pd(lump, lump),                                                      // kDistSqU, kDistSqV
-      _mm_mul_pd(r_err, r_err),                                                    // kDistErrR, kDistErrExtR
-      _mm_set_pd(s.saturated ? 1.0 : 0.0, sq(s.tau_d_lumped[2])),                  // kDistSqR, kSaturated
-      _mm_set_pd(0.0, s.t * s.ep)};                                                // kItae, padding
-  if (!first) {
-    const __m128d h2 = _mm_set1_pd(hh);
-    for (int k = 0; k < kPackets; ++k) {
-      const __m128d sum = _mm_add_pd(_mm_load_pd(&g_prev_[2 * k]), g[k]);
-      _mm_store_pd(&integral_[2 * k], _mm_add_pd(_mm_load_pd(&integral_[2 * k]), _mm_mul_pd(h2, sum)));
-    }
-  }
-  for (int k = 0; k < kPackets; ++k) _mm_store_pd(&g_prev_[2 * k], g[k]);
-}
-#else
-inline void MetricsAccumulator::integrate(const StepInfo& s, double, double hh, bool first) {
+inline void MetricsAccumulator::integrate(const StepInfo& s, double hh, bool first) {
   Integrands g;
   integrands(s, g);
   if (!first)
-    for (int k = 0; k < kPadded; ++k) integral_[k] += hh * (g_prev_[k] + g[k]);
+    for (int k = 0; k < kIntegrals; ++k) integral_[k] += hh * (g_prev_[k] + g[k]);
   g_prev_ = g;
 }
-#endif
 
 void MetricsAccumulator::on_step(const StepInfo& s) {
   const double ep = s.ep;
@@ -86,12 +44,12 @@ void MetricsAccumulator::on_step(const StepInfo& s) {
     have_prev_ = true;
     peak_tau_u_ = std::fabs(s.tau[0]);
     peak_tau_r_ = std::fabs(s.tau[2]);
-    integrate(s, e2, 0.0, true);
+    integrate(s, 0.0, true);
   } else {
     const double h = s.t - t_prev_, hh = 0.5 * h;
     const double e2_prev = g_prev_[kIse];
-    integrate(s, e2, hh, false);
-  chattering_u_ += std::fabs(s.tau[0] - tau_prev_u_);
+    integrate(s, hh, false);
+    chattering_u_ += std::fabs(s.tau[0] - tau_prev_u_);
     chattering_r_ += std::fabs(s.tau[2] - tau_prev_r_);
     // The steady window [steady_start, end]: an interval straddling its start
     // contributes the part after it, with e_p^2 interpolated linearly there.

@@ -24,36 +24,30 @@ class MetricsAccumulator final : public SampleSink {
 
  private:
   // Trapezoidal integrals over the nodes: the integrand values at the previous
-  // node are kept, so each node computes its integrands once. Ordered in
-  // pairs, the SSE2 packets on_step builds: each pair comes from adjacent
-  // StepInfo fields or one shared operand (analysis/metrics.cpp).
+  // node are kept, so each node computes its integrands once. A new integral
+  // metric is one entry here, its integrand in integrands() and its value in
+  // result() (analysis/metrics.cpp).
   enum Integral : int {
-    kIae, kIse,                       // e_p, e_p^2
-    kIaeUe, kIaeVe,                   // |u_e|, |v_e|
-    kEffortU, kEffortR,               // tau_u^2, tau_r^2
-    kDistErrU, kDistErrV,             // (tau_d^ - tau_d,lumped)^2, channels u, v
-    kDistErrExtU, kDistErrExtV,       // (tau_d^ - tau_d)^2, channels u, v
-    kDistSqU, kDistSqV,               // tau_d,lumped^2, channels u, v
-    kDistErrR, kDistErrExtR,          // the same two errors, channel r
-    kDistSqR, kSaturated,             // tau_d,lumped,r^2, the saturation indicator
-    kItae,                            // t e_p
+    kIae, kIse, kItae,                       // e_p, e_p^2, t e_p
+    kIaeUe, kIaeVe,                          // |u_e|, |v_e|
+    kEffortU, kEffortR,                      // tau_u^2, tau_r^2
+    kSaturated,                              // the saturation indicator
+    kDistErrU, kDistErrV, kDistErrR,         // (tau_d^ - tau_d,lumped)^2 per channel
+    kDistErrExtU, kDistErrExtV, kDistErrExtR,  // (tau_d^ - tau_d)^2 per channel
+    kDistSqU, kDistSqV, kDistSqR,            // tau_d,lumped^2 per channel
     kIntegrals
   };
-  // Padded to whole SSE2 packets (2 doubles) and 16-byte aligned, so that the
-  // trapezoid update is packet by packet with no scalar tail; the padding
-  // entry is 0 in every node's integrands and never read.
-  static constexpr int kPadded = (kIntegrals + 1) / 2 * 2;
-  using Integrands = std::array<double, kPadded>;
+  using Integrands = std::array<double, kIntegrals>;
   static void integrands(const StepInfo& s, Integrands& g);
   // integral_ += hh (g_prev_ + g) (unless `first`), then g_prev_ = g, for this
-  // node's integrands g; e2 = e_p^2.
-  void integrate(const StepInfo& s, double e2, double hh, bool first);
+  // node's integrands g.
+  void integrate(const StepInfo& s, double hh, bool first);
 
   double band_, steady_start_, vband2_;  // vband2_: velocity_band^2
   bool have_prev_ = false;
   double t0_ = 0, t_prev_ = 0, final_ep_ = 0;  // the duration is t_prev_ - t0_
-  alignas(16) Integrands integral_{};
-  alignas(16) Integrands g_prev_{};
+  Integrands integral_{};
+  Integrands g_prev_{};
   double tau_prev_u_ = 0, tau_prev_r_ = 0;
   double peak_tau_u_ = 0, peak_tau_r_ = 0, chattering_u_ = 0, chattering_r_ = 0;
   double ise_steady_ = 0, steady_duration_ = 0;

@@ -106,7 +106,7 @@ Vec3 BinnNtsm::law(const VesselState& x, const RefPoint& ref, const DisturbanceE
                     : sig_pair(ue, surge_pow_, surge_reach_pow_);
   }
   const double s1 = xi + p_.beta1 * su.first;
-  // The terms from the cube roots last (they arrive last; fifth hot-path round).
+  // The terms from the cube roots last: they arrive last (the end of the dependency chain).
   const double tau_u = -m22 * v * r + d11 * u + m11 * alpha_u_dot - dh.tau_d_hat[0] -
                        m11_surge_reach_coef_ * su.second - p_.lambda1 * boundary_layer_(s1);
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "controllers/virtual_law_controller.hpp"
-#include "core/power.hpp"
+#include "core/kernels/power.hpp"
 
 namespace usv {
 
@@ -70,7 +70,7 @@ class BinnNtsm final : public VirtualLawController<BinnNtsmParams> {
   bool steady_init_;  // binn_init "steady"
   // Fixed at construction: the powers p/q of the surfaces (eq. 27, 36) and 2 - p/q
   // = (2q - p)/q of the reaching terms, as exact rationals (both from one cbrt
-  // for q = 3, core/power.hpp), and the reaching coefficients (eq. 31:
+  // for q = 3, core/kernels/power.hpp), and the reaching coefficients (eq. 31:
   // q1/(beta1 p1); eq. 42).
   Power surge_pow_, surge_reach_pow_, yaw_pow_, yaw_reach_pow_;
   bool surge_5_3_, yaw_5_3_;  // p/q = 5/3 (the paper's): sig_pair_5_3, no dispatch on the forms

@@ -33,11 +33,11 @@ class Controller {
                        const DisturbanceEstimate& d_hat, const double* xc, double* xc_dot,
                        ControlDiagnostics& diag) const = 0;
   // compute() in an RK stage, whose diagnostics nobody reads (the closed
-  // loop's fused stage path). The default calls compute() with a per-thread
-  // scratch record; a controller may override it to skip writing them.
+  // loop's fused stage path). The default calls compute() with a record of
+  // its own frame; a controller may override it to skip writing them.
   virtual Vec3 compute_stage(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                              const double* xc, double* xc_dot) const {
-    static thread_local ControlDiagnostics scratch;
+    ControlDiagnostics scratch;
     return compute(t, x, ref, d_hat, xc, xc_dot, scratch);
   }
   virtual json to_json() const = 0;  // resolved parameters, including "type"

@@ -28,9 +28,9 @@ struct VirtualLawGains {
 };
 
 // No default member initialisers: virtual_law() writes every field, and a
-// VirtualLaw with them was cleared first by a 16-word `rep stos` in every
-// controller call (fifth hot-path round, 16 instructions and a microcoded
-// store loop per stage; the zeros were all overwritten).
+// VirtualLaw with them would be cleared first by a 16-word `rep stos` in every
+// controller call (a microcoded store loop per stage whose zeros are all
+// overwritten).
 struct VirtualLaw {
   double c, s;                // cos psi, sin psi
   double xe, ye;              // eq. 8
@@ -71,8 +71,8 @@ void eq38_brackets(const T& xe, const T& ye, const T& xe_dot, const T& ye_dot, c
 
 inline VirtualLaw virtual_law(const VirtualLawGains& p, const VesselState& x, const RefPoint& ref) {
   VirtualLaw w;
-  const double psi = x.eta[2], u = x.nu[0], v = x.nu[1], r = x.nu[2];
-  const CosSin cs = heading_cos_sin(psi);  // shared with the plant and observer of this stage
+  const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
+  const CosSin cs = x.heading();  // formed once per stage, shared with the plant and observer
   w.c = cs.c;
   w.s = cs.s;
   w.xe = x.eta[0] - ref.xd;
@@ -84,8 +84,8 @@ inline VirtualLaw virtual_law(const VirtualLawGains& p, const VesselState& x, co
   // k1/Lambda, k2/Lambda shared by ax, ay and the corrected eq. 38, which
   // factors as ax' = xd'' - (k1/L)(xe' - xe P), ay' = yd'' - (k2/L)(ye' - ye P),
   // P = (xe xe' + ye ye')/L^2: the same function as eq38_brackets in 19
-  // operations instead of 26, equal up to rounding (third hot-path round: a few
-  // ulp, not bit for bit; tests/hot_path_test.cpp bounds it).
+  // operations instead of 26, equal up to rounding (a few ulp, not bit for
+  // bit; tests/virtual_law_test.cpp bounds it).
   const double kx = p.k1 / w.L, ky = p.k2 / w.L;
   w.ax = ref.xd1 - kx * w.xe;
   w.ay = ref.yd1 - ky * w.ye;

@@ -27,7 +27,7 @@ struct YawChannel {
   double ve_dot = 0;            // ve' = v' - alpha_v' (exact alpha_v')
   double b_raw = 0;             // m22 alpha_u - m11 u
   double b = 0;                 // after the |b| >= b_min guard (guard_b)
-  double inv_b = 0;             // 1 / b: formed as soon as b is known, tau_r multiplies by it (fifth round)
+  double inv_b = 0;             // 1 / b: formed as soon as b is known, tau_r multiplies by it
   bool guarded = false;         // the guard changed b
 };
 
@@ -54,9 +54,8 @@ struct YawConstants {
 // Header-inline (as virtual_law is): every controller calls these once per RK
 // stage, and inlined into compute() their inputs stay in registers instead of
 // passing through a YawChannel in memory. v' and u' (eq. 3) multiply by the
-// reciprocals of m22, m11 held in YawConstants instead of dividing (fourth
-// hot-path round; since the fifth, every controller: within an ulp of the
-// quotients, tests/hot_path_test.cpp).
+// reciprocals of m22, m11 held in YawConstants instead of dividing (every
+// controller: within an ulp of the quotients, tests/reciprocals_test.cpp).
 // The model v' of yaw_channel: it does not depend on tau_u, so a controller may
 // form it (and ve') before its surge law.
 inline double yaw_v_dot(const VesselParams& model, const YawConstants& k, const VesselState& x,
@@ -91,7 +90,7 @@ inline double yaw_h(const YawChannel& y, const VesselParams& model, const YawCon
   const double m22 = model.m22, m33 = model.m33;
   const double d33 = model.d33;
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
-  // The terms of eq. 42 with the u' term last (fifth hot-path round): u'
+  // The terms of eq. 42 with the u' term last: u'
   // depends on tau_u, the latest operand, and three additions after it lay
   // on the critical path of tau_r (within rounding of eq. 42's order).
   return m22 * w.alpha_u * (k.m11_minus_m22 * u * v - d33 * r) + k.m22_m33 * (r * alpha_u_dot - omega_dot + bracket) -

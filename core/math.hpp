@@ -4,10 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
-
-#include "core/fast_sincos.hpp"
 
 namespace usv {
 
@@ -28,7 +24,7 @@ inline double abs_pow(double x, double a) { return x == 0.0 ? (a == 0.0 ? 1.0 : 
 inline double sat(double x, double delta) { return std::clamp(x / delta, -1.0, 1.0); }
 
 // sat with the reciprocal of delta formed once (a multiplication instead of a
-// division on the critical path of the control law: fifth hot-path round):
+// division on the critical path of the control law):
 // x fl(1/delta) rounds twice, so within 3u relative of sat(x, delta) (u =
 // 2^-53; tests/binn_modes_test.cpp). inv_delta = 1/delta must be finite
 // (delta >= 2^-1024); BoundaryLayer below chooses.
@@ -68,53 +64,6 @@ inline double shunting_steady_state(double A, double B, double D, double in) {
   const double f = std::max(in, 0.0);
   const double g = std::max(-in, 0.0);
   return (B * f - D * g) / (A + f + g);
-}
-
-// cos(psi) and sin(psi) of a heading, memoised per thread on the bits of psi.
-// In one closed-loop stage the plant, the virtual law and the observer all
-// rotate by the same measured heading: the first computes it (fast_sincos,
-// within ~1 ulp of the exact values, no libm call on |psi| <= 1e5; since the
-// third hot-path round no longer bit for bit std::cos, std::sin), the others
-// get the same two doubles back; allocation-free and thread-safe (one memo per thread, constant-initialised).
-struct CosSin {
-  double c = 1.0, s = 0.0;
-};
-namespace detail {
-struct HeadingMemo {
-  std::uint64_t bits;
-  CosSin cs;
-};
-// The bits of psi = 0.0 with its exact cos and sin: a valid entry from the start.
-inline thread_local HeadingMemo heading_memo{0, CosSin{1.0, 0.0}};
-// The fill of the memo on a miss, shared by both entries below.
-[[gnu::always_inline]] inline CosSin heading_memo_fill(double psi, std::uint64_t bits) {
-  const SinCos sc = fast_sincos(psi);  // within ~1 ulp of cos, sin (core/fast_sincos.hpp)
-  heading_memo = HeadingMemo{bits, CosSin{sc.c, sc.s}};
-  return heading_memo.cs;
-}
-// The miss out of line: the ~50 instructions of fast_sincos once per stage,
-// while the hit stays a compare inlined into its callers (inlining the miss
-// too made virtual_law too large to be inlined into the controllers).
-[[gnu::noinline]] inline CosSin heading_cos_sin_miss(double psi, std::uint64_t bits) {
-  return heading_memo_fill(psi, bits);
-}
-}  // namespace detail
-
-inline CosSin heading_cos_sin(double psi) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &psi, sizeof bits);
-  if (bits != detail::heading_memo.bits) return detail::heading_cos_sin_miss(psi, bits);
-  return detail::heading_memo.cs;
-}
-
-// heading_cos_sin with the miss inlined: for callers that are themselves out of
-// line and small (an observer's add_input), where the call frame of the miss
-// costs more than the code it adds. The same two doubles, bit for bit.
-inline CosSin heading_cos_sin_inline_miss(double psi) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &psi, sizeof bits);
-  if (bits != detail::heading_memo.bits) return detail::heading_memo_fill(psi, bits);
-  return detail::heading_memo.cs;
 }
 
 inline bool is_odd_positive(int n) { return n > 0 && n % 2 == 1; }

@@ -3,8 +3,12 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <cstring>
 
 #include <Eigen/Core>
+
+#include "core/kernels/sincos.hpp"
 
 namespace usv {
 
@@ -21,10 +25,50 @@ using Mat3 = Eigen::Matrix3d;
 constexpr int kMaxStateSize = 48;
 using StateVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStateSize, 1>;
 
+// cos psi and sin psi of a heading psi.
+struct CosSin {
+  double c = 1.0, s = 0.0;
+};
+
 // eta = [x, y, psi] (earth frame), nu = [u, v, r] (body frame), eq. 1-3.
+// In one closed-loop stage the plant, the virtual law and the observer all
+// rotate by the measured heading, so the state carries cos psi, sin psi with
+// it: vessel_state() (experiments/sim/closed_loop.hpp) forms them once per
+// stage by cache_heading(), and heading() hands them out. heading() checks the
+// pair against the bits of the psi it was formed for and forms it afresh when
+// eta[2] has changed since (a state built field by field), so the pair never
+// disagrees with eta. fast_sincos (core/kernels/sincos.hpp): within ~1 ulp of
+// the exact values, not bit for bit std::cos, std::sin.
 struct VesselState {
   Vec3 eta = Vec3::Zero();
   Vec3 nu = Vec3::Zero();
+
+  VesselState() = default;
+  VesselState(const Vec3& eta_in, const Vec3& nu_in) : eta(eta_in), nu(nu_in) { cache_heading(); }
+
+  CosSin heading() const {
+    if (bits_of(eta[2]) != psi_bits_) return heading_uncached(eta[2]);
+    return cs_;
+  }
+  void cache_heading() {
+    cs_ = heading_of(eta[2]);
+    psi_bits_ = bits_of(eta[2]);
+  }
+  [[gnu::always_inline]] static CosSin heading_of(double psi) {
+    const SinCos sc = fast_sincos(psi);
+    return CosSin{sc.c, sc.s};
+  }
+  // Out of line: the closed loop's stages always find the pair formed.
+  [[gnu::noinline]] static CosSin heading_uncached(double psi) { return heading_of(psi); }
+
+ private:
+  static std::uint64_t bits_of(double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  }
+  CosSin cs_;                   // of the heading whose bits are psi_bits_ (default: psi = +0)
+  std::uint64_t psi_bits_ = 0;
 };
 
 // Reference position and its first three time derivatives (the third is needed

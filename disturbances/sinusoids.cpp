@@ -3,10 +3,6 @@
 
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace usv {
 
 double SinusoidChannel::eval(double t) const {
@@ -126,20 +122,11 @@ Vec3 SinusoidsGridEvaluator::eval(double t) {
   const double next = ta_ + static_cast<double>(k_ + 1) * h_;
   if (k_ + 1 < kReanchor && std::fabs(t - next) <= kTimeTol * (std::fabs(t) + h_)) {
     const int n = n_angles_;
-#if defined(__SSE2__)
-    for (int a = 0; a < n; ++a) {
-      const __m128d v = _mm_load_pd(val_ + 2 * a);  // [s, c]
-      const __m128d w = _mm_shuffle_pd(v, v, 1);      // [c, s]
-      _mm_store_pd(val_ + 2 * a,
-                   _mm_add_pd(_mm_mul_pd(v, _mm_load_pd(rc_ + 2 * a)), _mm_mul_pd(w, _mm_load_pd(rs_ + 2 * a))));
-    }
-#else
     for (int a = 0; a < n; ++a) {
       const double s = val_[2 * a], c = val_[2 * a + 1];
       val_[2 * a] = s * rc_[2 * a] + c * rs_[2 * a];
       val_[2 * a + 1] = c * rc_[2 * a + 1] + s * rs_[2 * a + 1];
     }
-#endif
     ++k_;
     ++advances_;
   } else {

@@ -72,14 +72,14 @@ class SinusoidsDisturbance final : public Disturbance {
 // advanced from the previous call's time by the angle addition
 //   sin(th + omega h) = sin th cos(omega h) + cos th sin(omega h),
 //   cos(th + omega h) = cos th cos(omega h) - sin th sin(omega h)
-// (one SSE2 lane pair per angle: 2 multiplications and an addition, instead of
+// (per angle 4 multiplications and 2 additions, which GCC may pair, instead of
 // a glibc sincos, ~90 instructions) when the time is the next grid point
 // t_a + (k + 1) h of the latest anchor t_a (within kTimeTol relative, a few ulp
 // of t: RK4 forms its mid stage as n dt + dt/2, not as t_a + (k + 1) h); any
 // other time, and every kReanchor-th grid step, is an anchor: sin and cos
 // evaluated directly (glibc). The channels are bias + sum_k (scale amplitude_k)
 // f_k, the products folded at construction. Error against eval(t), per unit of
-// a channel's scale sum_k |amplitude_k| (derivation in tests/hot_path_test.cpp):
+// a channel's scale sum_k |amplitude_k| (derivation in tests/sinusoids_test.cpp):
 // below 1e-12 for |omega h| <= 1 and |t| <= 200 (grows with t through the time
 // tolerance: < 1e-11 for t <= 1e4), a few ulp at anchors.
 class SinusoidsGridEvaluator final : public DisturbanceGridEvaluator {

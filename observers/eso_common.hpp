@@ -9,7 +9,6 @@
 
 #include <cmath>
 
-#include "core/fresh_load.hpp"
 #include "core/math.hpp"
 #include "core/types.hpp"
 #include "plants/vessel.hpp"
@@ -19,8 +18,8 @@ namespace usv::eso {
 constexpr int kStateSize = 9;
 
 // The nominal model as the ESOs read it: M, D and M^-1 as reciprocals formed
-// once (fourth hot-path round: the evaluations multiply instead of divide,
-// within an ulp of the quotients).
+// once (the evaluations multiply instead of divide, within an ulp of the
+// quotients).
 struct Model {
   double m11, m22, m33, d11, d22, d33;
   double im11, im22, im33;  // 1/m11, 1/m22, 1/m33
@@ -32,7 +31,7 @@ struct Model {
 // z1^(0) = eta(0), z2^(0) = J(psi0) nu(0) (or 0 with `zero_velocity`), z3^(0) = 0
 // (docs/mathematics.md section 4; the paper is silent).
 inline void init_state(const VesselState& x0, bool zero_velocity, double* xo) {
-  const CosSin cs = heading_cos_sin(x0.eta[2]);
+  const CosSin cs = x0.heading();
   const double c = cs.c, s = cs.s;
   for (int i = 0; i < 3; ++i) xo[i] = x0.eta[i];
   xo[3] = zero_velocity ? 0.0 : c * x0.nu[0] - s * x0.nu[1];
@@ -44,8 +43,8 @@ inline void init_state(const VesselState& x0, bool zero_velocity, double* xo) {
 // F1^ = J' nu^ + J M^-1 (-C(nu) nu^ - D nu^), nu^ = J^T z2^, J' = r S J (eq. 16-17).
 // C uses the measured nu (full-state feedback), the velocity terms use nu^.
 // c, s = cos psi, sin psi of the measured heading. J' nu^ = r S J J^T z2^ =
-// r S z2^ = r (-z2y^, z2x^, 0): formed so since the fourth hot-path round
-// (before, through nu^: the same up to the rounding of c^2 + s^2 = 1).
+// r S z2^ = r (-z2y^, z2x^, 0), formed so rather than through nu^ (the same
+// up to the rounding of c^2 + s^2 = 1, and fewer operations).
 inline void f1_hat(const Model& m, const VesselState& x, double c, double s, const double* xo,
                    double F1[3]) {
   const double u = x.nu[0], v = x.nu[1], r = x.nu[2];
@@ -67,8 +66,7 @@ inline void f1_hat(const Model& m, const VesselState& x, double c, double s, con
 inline void tau_d_hat(const Model& m, double r, double c, double s, const double* xo,
                       const double z3_dot[3], bool paper_form, DisturbanceEstimate& est) {
   const double m11 = m.m11, m22 = m.m22, m33 = m.m33;
-  // z3^ (state entries 15, 16 in the loop) read entry by entry: core/fresh_load.hpp.
-  const double z3x = fresh_load(xo + 6), z3y = fresh_load(xo + 7), z3r = xo[8];
+  const double z3x = xo[6], z3y = xo[7], z3r = xo[8];
   const double jt0 = c * z3x + s * z3y, jt1 = -s * z3x + c * z3y;
   const double jt0_dot = r * (-s * z3x + c * z3y) + c * z3_dot[0] + s * z3_dot[1];
   const double jt1_dot = r * (-c * z3x - s * z3y) - s * z3_dot[0] + c * z3_dot[1];
@@ -86,7 +84,7 @@ inline void tau_d_hat(const Model& m, double r, double c, double s, const double
 
 // The input term of z2^': F2 tau = J M^-1 tau.
 inline void add_input(const Model& m, const VesselState& x, const Vec3& tau, double* xo_dot) {
-  const CosSin cs = heading_cos_sin_inline_miss(x.eta[2]);  // the heading of evaluate(): memoised
+  const CosSin cs = x.heading();
   const double c = cs.c, s = cs.s;
   const double a0 = tau[0] * m.im11, a1 = tau[1] * m.im22;
   xo_dot[3] += c * a0 - s * a1;
@@ -96,7 +94,7 @@ inline void add_input(const Model& m, const VesselState& x, const Vec3& tau, dou
 
 // eta^ = z1^, nu^ = J^T z2^.
 inline void state_estimate(const VesselState& x, const double* xo, Vec3& eta_hat, Vec3& nu_hat) {
-  const CosSin cs = heading_cos_sin(x.eta[2]);
+  const CosSin cs = x.heading();
   const double c = cs.c, s = cs.s;
   eta_hat = {xo[0], xo[1], xo[2]};
   nu_hat = {c * xo[3] + s * xo[4], -s * xo[3] + c * xo[4], xo[5]};

@@ -27,7 +27,7 @@ void Leso::init_state(const VesselState& x0, double* xo) const { eso::init_state
 
 void Leso::evaluate(double, const VesselState& x, const double* xo, DisturbanceEstimate& est,
                     double* xo_dot) const {
-  const CosSin cs = heading_cos_sin(x.eta[2]);  // shared with the plant and controller of this stage
+  const CosSin cs = x.heading();  // formed once per stage, shared with the plant and controller
   const double c = cs.c, s = cs.s;
   double e1[3], z3_dot[3];
   for (int i = 0; i < 3; ++i) {

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "core/fresh_load.hpp"
 #include "core/math.hpp"
 #include "observers/eso_common.hpp"
 
@@ -41,7 +40,7 @@ void Neso::init_state(const VesselState& x0, double* xo) const {
 
 void Neso::evaluate(double, const VesselState& __restrict x, const double* __restrict z, DisturbanceEstimate& __restrict est,
                     double* __restrict xo_dot) const {
-  const CosSin cs = heading_cos_sin(x.eta[2]);  // shared with the plant and controller of this stage
+  const CosSin cs = x.heading();  // formed once per stage, shared with the plant and controller
   const double c = cs.c, s = cs.s;
 
   // The state z (z1^, z2^, z3^), its derivative xo_dot and est do not overlap
@@ -49,18 +48,17 @@ void Neso::evaluate(double, const VesselState& __restrict x, const double* __res
   // stores below need not force the compiler to reload or copy the inputs.
 
   // gamma fal (eq. 17-18); on fal's linear branch gamma e / delta^(1-a) with the
-  // quotient gamma / delta^(1-a) formed at construction (third hot-path round:
-  // one multiplication instead of a division and a multiplication, equal up
-  // to rounding).
+  // quotient gamma / delta^(1-a) formed at construction (one multiplication
+  // instead of a division and a multiplication, equal up to rounding).
   // Every channel on the linear branch first, without a branch per channel
-  // (fourth hot-path round: a converged observer's |e1| stays below delta),
-  // then the channels beyond delta redone out of line: the same values.
+  // (a converged observer's |e1| stays below delta), then the channels beyond
+  // delta redone out of line: the same values.
   const double delta = p_.fal_delta;
   double e1[3], g2chi2[3], z3_dot[3];
   bool all_linear = true;
 #pragma GCC unroll 3  // three channels: e1, g2chi2, z3_dot stay in registers
   for (int i = 0; i < 3; ++i) {
-    e1[i] = x.eta[i] - fresh_load(z + i);  // z1^ entry by entry: core/fresh_load.hpp
+    e1[i] = x.eta[i] - z[i];
     all_linear &= std::fabs(e1[i]) <= delta;
     g2chi2[i] = g2_lin2_[i] * e1[i];
     z3_dot[i] = g3_lin3_[i] * e1[i];  // eq. 17
@@ -70,7 +68,7 @@ void Neso::evaluate(double, const VesselState& __restrict x, const double* __res
   eso::f1_hat(m_, x, c, s, z, F1);  // eq. 16-17
   for (int i = 0; i < 3; ++i) {
     xo_dot[i] = z[3 + i] + p_.gamma1[i] * e1[i];
-    xo_dot[3 + i] = fresh_load(z + 6 + i) + F1[i] + g2chi2[i];
+    xo_dot[3 + i] = z[6 + i] + F1[i] + g2chi2[i];
     xo_dot[6 + i] = z3_dot[i];
   }
   eso::tau_d_hat(m_, x.nu[2], c, s, z, z3_dot, paper_form_, est);

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "core/power.hpp"
+#include "core/kernels/power.hpp"
 #include "observers/eso_common.hpp"
 #include "observers/observer.hpp"
 
@@ -53,7 +53,7 @@ class Neso final : public Observer {
   bool paper_form_;
   Vec3 lin2_, lin3_;  // fal's linear-branch divisors delta^(1 - alpha), eq. 18
   Vec3 g2_lin2_, g3_lin3_;  // gamma2 / lin2_, gamma3 / lin3_ (the linear branch of gamma fal)
-  // fal's powers |e|^alpha2, |e|^alpha3 (sqrt for 1/2, std::pow for 0.3; core/power.hpp).
+  // fal's powers |e|^alpha2, |e|^alpha3 (sqrt for 1/2, std::pow for 0.3; core/kernels/power.hpp).
   Power pow2_[3], pow3_[3];
 };
 

@@ -33,15 +33,6 @@ struct VesselParams {
   void validate(const std::string& path) const;
 };
 
-// J(psi), the planar rotation of eq. 1.
-inline Mat3 rotation(double psi) {
-  const CosSin cs = heading_cos_sin(psi);
-  const double c = cs.c, s = cs.s;
-  Mat3 J;
-  J << c, -s, 0, s, c, 0, 0, 0, 1;
-  return J;
-}
-
 // The lumped disturbance an observer built on the `nominal` model can estimate when
 // the vessel is really `plant` (docs/mathematics.md section 9.2): the body-frame
 // force that makes the nominal model reproduce the plant's true acceleration nu',
@@ -84,17 +75,16 @@ class Vessel {
   // eq. 3: eta' and nu' for the applied input tau and the disturbance tau_d.
   void derivative(const VesselState& s, const Vec3& tau, const Vec3& tau_d, Vec3& eta_dot,
                   Vec3& nu_dot) const {
-    const double psi = s.eta[2];
     const double u = s.nu[0], v = s.nu[1], r = s.nu[2];
-    const CosSin cs = heading_cos_sin(psi);  // shared with the controller and observer of this stage
+    const CosSin cs = s.heading();  // formed once per stage, shared with the controller and observer
     const double c = cs.c, sn = cs.s;
     eta_dot[0] = u * c - v * sn;
     eta_dot[1] = u * sn + v * c;
     eta_dot[2] = r;
-    // M^-1 as the reciprocals formed at construction (fourth hot-path round:
-    // a multiplication instead of a division, within an ulp of the quotient).
-    // The input added last (fifth round): in the closed loop it is the latest
-    // operand, the end of the stage's dependency chain.
+    // M^-1 as the reciprocals formed at construction (a multiplication
+    // instead of a division, within an ulp of the quotient). The input is
+    // added last: in the closed loop it is the latest operand, the end of the
+    // stage's dependency chain.
     nu_dot[0] = (p_.m22 * v * r - p_.d11 * u + tau_d[0] + tau[0]) * inv_m11_;
     nu_dot[1] = (-p_.m11 * u * r - p_.d22 * v + tau_d[1]) * inv_m22_;
     nu_dot[2] = ((p_.m11 - p_.m22) * u * v - p_.d33 * r + tau_d[2] + tau[2]) * inv_m33_;

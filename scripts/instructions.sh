@@ -2,6 +2,8 @@
 # Instructions per closed-loop derivative (plant + controller + observer, plus
 # the RK4 vector updates amortised over its 4 stages), counted by valgrind's
 # callgrind: the stable cost figure on a shared machine, where times are noisy.
+# binn_ntsm.binn/ndob (closed-loop length 12, ndob with its own defaults)
+# shows the cost of a length other than neso's 16 and 18.
 #
 # Method: `usvbench simulate` paper_straight (RK4, dt 1e-3) at two horizons,
 # T1 and T2 (default 2 s and 4 s, output every 1 s so that file output adds
@@ -42,6 +44,7 @@ configs=(
   "binn_ntsm.filtered/neso|$base|controller.derivatives=filtered"
   "ntsm.exact/neso|$work/ntsm.json|"
   "smc/neso|$base|controller.type=smc"
+  "binn_ntsm.binn/ndob|$base|observer.type=ndob"
 )
 
 total_ir() {  # scenario, horizon, overrides...

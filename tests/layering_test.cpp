@@ -1,9 +1,9 @@
 // The folder layering (docs/architecture.md):
 //
-//   core < {plants, references, disturbances, integrators} < {controllers, observers}
-//        < analysis < experiments < benchmarks < cli
-//   (cli is the top: `usvbench bench` runs the benchmark family through
-//   benchmarks/bench_runner.hpp)
+//   core/kernels < core < {plants, references, disturbances, integrators}
+//        < {controllers, observers} < analysis < experiments < benchmarks < cli
+//   (core/kernels: the hot path's numerical kernels; cli is the top: `usvbench
+//   bench` runs the benchmark family through benchmarks/bench_runner.hpp)
 //
 // experiments/ is split into rooms, layered the same way among themselves:
 //
@@ -40,7 +40,8 @@ namespace fs = std::filesystem;
 // The source folders (and experiments' rooms) and their levels.
 const std::map<std::string, int>& levels() {
   static const std::map<std::string, int> l = {
-      {"core", 0},
+      {"core/kernels", 0},
+      {"core", 1},
       {"plants", 10},
       {"references", 10},
       {"disturbances", 10},
@@ -70,14 +71,14 @@ const std::set<std::string>& top_folders() {
 }
 
 // The layering folder of a path relative to the source root
-// ("experiments/exec/mpi/x.hpp" -> "experiments/exec", "plants/vessel.hpp" ->
-// "plants"); "experiments" for a file of experiments/ outside every room;
-// empty when the first component is not a known folder.
+// ("experiments/exec/mpi/x.hpp" -> "experiments/exec", "core/kernels/a.hpp" ->
+// "core/kernels", "plants/vessel.hpp" -> "plants"); "experiments" for a file of
+// experiments/ outside every room; empty when the first component is unknown.
 std::string folder_of(const std::string& rel) {
   const auto slash = rel.find('/');
   if (slash == std::string::npos) return "";
   const std::string first = rel.substr(0, slash);
-  if (first == "experiments") {
+  if (first == "experiments" || first == "core") {
     const auto next = rel.find('/', slash + 1);
     if (next == std::string::npos) return first;
     const std::string room = rel.substr(0, next);
@@ -149,6 +150,8 @@ TEST(LayeringRule, LowerAndOwnFolderIncludesAreAllowed) {
   EXPECT_TRUE(check_includes("controllers/smc.cpp", {"controllers/smc.hpp", "plants/vessel.hpp", "core/math.hpp"})
                   .empty());
   EXPECT_TRUE(check_includes("observers/ideal.hpp", {"disturbances/disturbance.hpp"}).empty());
+  EXPECT_TRUE(check_includes("core/types.hpp", {"core/kernels/sincos.hpp", "core/kernels/cbrt.hpp"}).empty());
+  EXPECT_EQ(check_includes("core/kernels/cbrt.hpp", {"core/math.hpp"}).size(), 1u);  // kernels are below core
   EXPECT_TRUE(check_includes("experiments/run/run.cpp", {"analysis/metrics.hpp", "integrators/rk4.hpp",
                                                      "controllers/controller.hpp", "observers/observer.hpp"})
                   .empty());

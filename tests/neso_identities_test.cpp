@@ -16,7 +16,7 @@ namespace {
 
 // z3^ holding d = J M^-1 tau_d exactly, for a given tau_d.
 void set_z3(double* z, double psi, const VesselParams& m, const Vec3& tau_d) {
-  const Vec3 d = rotation(psi) * Vec3(tau_d[0] / m.m11, tau_d[1] / m.m22, tau_d[2] / m.m33);
+  const Vec3 d = test::rotation(psi) * Vec3(tau_d[0] / m.m11, tau_d[1] / m.m22, tau_d[2] / m.m33);
   for (int i = 0; i < 3; ++i) z[6 + i] = d[i];
 }
 
@@ -46,7 +46,7 @@ TEST(Neso, CorrectedFormInvertsDExactlyAndPaperFormDiffersWhenPsiNonzero) {
       EXPECT_GT((ep.tau_d_hat - ec.tau_d_hat).norm(), 1e-2 * tau_d.norm()) << "psi=" << psi;
     }
     // The paper form's own formula, written out.
-    const Mat3 J = rotation(psi);
+    const Mat3 J = test::rotation(psi);
     const Vec3 z3(z[6], z[7], z[8]);
     const Vec3 paper_expected = J.transpose() * Vec3(m.m11, m.m22, m.m33).asDiagonal() * z3;
     EXPECT_LT((ep.tau_d_hat - paper_expected).norm(), 1e-9 * tau_d.norm());
@@ -79,7 +79,7 @@ TEST(Neso, ModelTermEqualsTrueEtaSecondDerivativeWhenEstimateIsExact) {
     const double psi = x.eta[2], r = x.nu[2];
     Mat3 S;
     S << 0, -1, 0, 1, 0, 0, 0, 0, 0;
-    const Vec3 eta_dd = r * S * rotation(psi) * x.nu + rotation(psi) * nu_dot;
+    const Vec3 eta_dd = r * S * test::rotation(psi) * x.nu + test::rotation(psi) * nu_dot;
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR(dz[i], eta_dot[i], 1e-12 * (1 + std::fabs(eta_dot[i]))) << "z1' " << i;
       EXPECT_NEAR(dz[3 + i], eta_dd[i], 1e-10 * (1 + std::fabs(eta_dd[i]))) << "z2' " << i;

@@ -118,7 +118,7 @@ TEST(Neso, InitialStateFollowsSpecMeasuredAndZeroOptions) {
   double z[9];
   for (double& v : z) v = 123.0;
   measured.init_state(x0, z);
-  const Vec3 jn = rotation(0.6) * x0.nu;
+  const Vec3 jn = test::rotation(0.6) * x0.nu;
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(z[i], x0.eta[i]) << "z1";
     EXPECT_NEAR(z[3 + i], jn[i], 1e-15) << "z2 = J(psi0) nu0";
@@ -141,7 +141,7 @@ TEST(Neso, ClosedLoopInitialStatePlacesObserverAfterController) {
   const StateVec x = loop.initial_state();
   const int o = loop.observer_offset();
   ASSERT_EQ(x.size(), o + 9);
-  const Vec3 jn = rotation(sc.initial.eta[2]) * sc.initial.nu;
+  const Vec3 jn = test::rotation(sc.initial.eta[2]) * sc.initial.nu;
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(x[o + i], sc.initial.eta[i]);
     EXPECT_NEAR(x[o + 3 + i], jn[i], 1e-15);

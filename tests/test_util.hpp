@@ -2,6 +2,7 @@
 #pragma once
 
 #include "test_paths.hpp"
+#include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -13,6 +14,14 @@
 namespace usv::test {
 
 inline std::string source_path(const std::string& rel) { return std::string(USVBENCH_SOURCE_DIR) + "/" + rel; }
+
+// J(psi), the planar rotation of eq. 1, from std::cos, std::sin.
+inline Mat3 rotation(double psi) {
+  const double c = std::cos(psi), s = std::sin(psi);
+  Mat3 J;
+  J << c, -s, 0, s, c, 0, 0, 0, 1;
+  return J;
+}
 
 inline json paper_scenario(const std::string& name) { return load_json_file(source_path("scenarios/" + name + ".json")); }
 

@@ -52,7 +52,7 @@ TEST(Vessel, DerivativeMatchesEq3ComponentByComponentAtRandomStates) {
     C << 0, 0, -p.m22 * v, 0, 0, p.m11 * u, p.m22 * v, -p.m11 * u, 0;
     const Vec3 rhs = -C * s.nu - Dm * s.nu + tau + td;
     EXPECT_LT((M * nd - rhs).norm(), 1e-9 * (1 + rhs.norm()));
-    EXPECT_LT((ed - rotation(psi) * s.nu).norm(), 1e-12);
+    EXPECT_LT((ed - test::rotation(psi) * s.nu).norm(), 1e-12);
   }
 }
 

@@ -45,8 +45,8 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
 }
 
 // control() and plant_derivative() as always-inline bodies: a node evaluates
-// both (node_derivative) without two more call frames per step (fourth
-// hot-path round), the public functions are these bodies.
+// both (node_derivative) without two more call frames per step; the public
+// functions are these bodies.
 [[gnu::always_inline]] inline Vec3 ClosedLoop::control_impl(const TimeInputs& in, const StateVec& x, StateVec& dx,
                                                            Sample* rec, StepInfo* info) const {
   const double t = in.t;
@@ -57,12 +57,11 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
   double* xo_dot = dx.data() + 6 + nc_;
   s_.observer->evaluate(t, vs, xo, est, xo_dot);
   // Recorded: the diagnostics straight into the record, from a fresh one (a
-  // controller writes only its own extras). Otherwise into a per-thread
-  // scratch record (stage_diagnostics()): a node reads only ue, ve, s1, s2
-  // and b_guarded, which every controller writes (s1, s2 zeroed first all the same).
+  // controller writes only its own extras). Otherwise into a fresh record of
+  // this frame: a node reads only ue, ve, s1, s2 and b_guarded.
+  ControlDiagnostics local;
   if (rec) rec->diag = ControlDiagnostics{};
-  ControlDiagnostics& diag = rec ? rec->diag : stage_diagnostics();
-  if (!rec) diag.s1 = diag.s2 = 0;  // checked below: not a value left by another run on this thread
+  ControlDiagnostics& diag = rec ? rec->diag : local;
   const Vec3 tau_cmd = s_.controller->compute(t, vs, ref, est, x.data() + 6, dx.data() + 6, diag);
   const Vec3 tau = vessel_.apply_limits(tau_cmd);
   s_.observer->add_input(vs, tau, xo, xo_dot);

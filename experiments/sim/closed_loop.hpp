@@ -8,10 +8,6 @@
 #include <limits>
 #include <memory>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "core/sample.hpp"
 #include "experiments/sim/scenario.hpp"
 
@@ -25,24 +21,14 @@ struct TimeInputs {
   Vec3 tau_d = Vec3::Zero();
 };
 
-// x[0..5] of an RK stage were just written as the packets [0,1] [2,3] [4,5]
-// (integrators/rk4.hpp): read as the same three packets, each forwarded from
-// its store, not as the compiler's [0,1] [2] [3,4] [5], whose [3,4] spans two
-// stores still in flight (core/fresh_load.hpp; fifth hot-path round).
+// The vessel's part x[0..5] of a closed-loop state, with cos psi, sin psi
+// formed once for the whole stage (VesselState::heading).
 inline VesselState vessel_state(const StateVec& x) {
   eigen_assert(x.size() >= 6);
   VesselState s;
-#if defined(__SSE2__)
-  const double* p = x.data();
-  const __m128d a = _mm_loadu_pd(p), b = _mm_loadu_pd(p + 2), c = _mm_loadu_pd(p + 4);
-  _mm_storeu_pd(&s.eta[0], a);
-  _mm_store_sd(&s.eta[2], b);
-  _mm_storeh_pd(&s.nu[0], b);
-  _mm_storeu_pd(&s.nu[1], c);
-#else
   s.eta = x.segment<3>(0);
   s.nu = x.segment<3>(3);
-#endif
+  s.cache_heading();
   return s;
 }
 
@@ -85,24 +71,14 @@ class ClosedLoop {
   const Scenario& scenario() const { return s_; }
 
  private:
-  // Where control() without a record has the controller write the
-  // diagnostics it reads only five fields of: one scratch record per thread
-  // instead of a fresh one, whose default initialisation (15 stores, not
-  // removable across the virtual call) every node would pay for. (A stage
-  // calls Controller::compute_stage, which need not write them at all.)
-  static ControlDiagnostics& stage_diagnostics() {
-    static thread_local ControlDiagnostics scratch;
-    return scratch;
-  }
   Vec3 control_impl(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
   void plant_impl(const TimeInputs& in, const StateVec& x, const Vec3& tau, StateVec& dx, StepInfo* info) const;
   // A node (recorded): control() then plant_derivative().
   void node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
   // An RK stage, nothing recorded: control() and plant_derivative() fused, the
   // vessel state read once and the plant's derivative written straight into
-  // dx; the same calls with the same arguments, in the same order. Inline
-  // (fourth hot-path round): the integrator's system calls it without one
-  // more call frame per stage.
+  // dx; the same calls with the same arguments, in the same order. Inline:
+  // the integrator's system calls it without one more call frame per stage.
   void stage_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx) const {
     const VesselState vs = vessel_state(x);
     const double* xo = x.data() + 6 + nc_;

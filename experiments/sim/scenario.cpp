@@ -71,7 +71,6 @@ void SimulationParams::validate(const std::string& path) const {
 }
 
 long SimulationParams::steps() const { return std::lround(t_final / dt); }
-long SimulationParams::steps_per_output() const { return std::max(1L, std::lround(output_interval / dt)); }
 long SimulationParams::steps_per_control() const {
   return control_period > 0 ? std::max(1L, std::lround(control_period / dt)) : 0;
 }

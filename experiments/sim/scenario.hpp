@@ -31,7 +31,7 @@ struct SimulationParams {
   std::string integrator = "rk4"; // "rk4" | "dp5"
   double rtol = 1e-6, atol = 1e-8;   // dp5 only
   double max_step = 0.1;             // dp5 only, s
-  double output_interval = 0.01;  // s: trajectory rows and metrics samples
+  double output_interval = 0.01;  // s: trajectory rows (the metrics use every node, analysis/metrics.hpp)
   double control_period = 0.0;    // s: > 0 gives sampled-data control with ZOH
   double divergence_bound = 1e8;  // any |state| beyond this counts as diverged
   std::uint64_t seed = 0;         // for random disturbance families
@@ -48,7 +48,6 @@ struct SimulationParams {
   static void seed_visit(const SimulationParams& self, ParamWriter& v);
   void validate(const std::string& path) const;
   long steps() const;            // t_final / dt, rounded
-  long steps_per_output() const; // output_interval / dt (rk4)
   long steps_per_control() const;
 };
 

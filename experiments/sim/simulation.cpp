@@ -1,14 +1,11 @@
 #include "experiments/sim/simulation.hpp"
 
-#include "core/interrupt.hpp"
-
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <limits>
 #include <memory>
 
-
+#include "core/interrupt.hpp"
 #include "experiments/sim/closed_loop.hpp"
 #include "experiments/sim/state_checks.hpp"
 #include "integrators/integrator.hpp"
@@ -20,26 +17,6 @@ namespace usv {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// The first entry of x that is NaN, inf or beyond the sane bound; -1 if none.
-int first_divergent(const StateVec& x, double bound) {
-  for (int i = 0; i < x.size(); ++i)
-    if (!std::isfinite(x[i]) || std::fabs(x[i]) > bound) return i;
-  return -1;
-}
-
-// NaN/Inf or a state beyond the sane bound. Returns the offending index or -1.
-// Fast path, once per step: |x_i| <= lim = min(bound, DBL_MAX) (computed once
-// per run) is false exactly for NaN, inf and beyond-bound entries.
-class DivergenceCheck {
- public:
-  explicit DivergenceCheck(double bound)
-      : bound_(bound), lim_(std::min(bound, std::numeric_limits<double>::max())) {}
-  int index(const StateVec& x) const { return all_within(x, lim_) ? -1 : first_divergent(x, bound_); }
-
- private:
-  double bound_, lim_;
-};
 
 std::string divergence_reason(const StateVec& x, int i) {
   static const char* names[6] = {"x", "y", "psi", "u", "v", "r"};
@@ -196,6 +173,12 @@ IntegratorSettings integrator_settings(const SimulationParams& sp) {
 }  // namespace
 
 RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& progress) {
+  LoopPath path;
+  return run_simulation(s, sink, progress, path);
+}
+
+RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& progress, LoopPath& path) {
+  path = LoopPath::stepper_interface;
   const auto start = Clock::now();
   Clock::duration excluded{};  // time inside the sink's on_sample and the progress callback
   const SimulationParams& sp = s.sim;
@@ -289,10 +272,12 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
   };
   auto* rk4 = dynamic_cast<Rk4Stepper*>(stepper.get());
   auto* continuous = dynamic_cast<ContinuousModel*>(model.get());
-  if (rk4 && continuous)
+  if (rk4 && continuous) {
+    path = LoopPath::rk4_inlined;
     run_steps(*rk4, *continuous);
-  else
+  } else {
     run_steps(*stepper, *model);
+  }
   st.rejected_steps = stepper->rejected_steps();
   return finish();
 }

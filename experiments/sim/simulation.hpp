@@ -19,4 +19,14 @@ using ProgressFn = std::function<void(double t, double t_final)>;
 // mode); sink.on_sample every output instant (k output_interval and t_final).
 RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& progress = {});
 
+// The loop run_simulation takes, chosen from the integrator and the control
+// mode only (never from the plug-ins or the closed-loop length):
+//  rk4_inlined: RK4 on the continuous loop, the stage derivative inlined into
+//    the step (Rk4Stepper::step_on with the model's final type);
+//  stepper_interface: through the Stepper and OdeSystem interfaces (dp5,
+//    sampled data).
+enum class LoopPath { rk4_inlined, stepper_interface };
+// run_simulation, with the loop it took written into `path` (tests).
+RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& progress, LoopPath& path);
+
 }  // namespace usv

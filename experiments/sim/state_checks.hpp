@@ -1,81 +1,49 @@
-// The run loop's once-per-step state checks (experiments/sim/simulation.cpp),
-// two SSE2 lanes at a time where available (x86-64 always has SSE2), scalar
-// otherwise and for an odd tail.
+// The run loop's once-per-step state checks (experiments/sim/simulation.cpp):
+//  all_within(x, lim): every |x_i| <= lim (false for NaN);
+//  all_finite(x): x.allFinite() (no NaN, no inf).
+// One plain loop for every length, without an early exit, so that GCC may
+// vectorise it (tests/state_checks_test.cpp checks both against the
+// definitions on NaN, inf, bounds, every length and every position of the
+// offending entry).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/types.hpp"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace usv {
 
-#if defined(__SSE2__)
-// The closed loop's lengths (16 and 18 entries, see integrators/rk4.hpp) take an
-// unrolled form: a StateVec's entries start at its own address, which Eigen
-// aligns to 16 bytes (its storage is a fixed-capacity array), so each packet is
-// 3 instructions (and with the load folded in, compare, or) and no loop counter.
-static_assert(alignof(StateVec) >= 16, "StateVec storage is not 16-byte aligned");
-namespace detail {
-template <int N>
-inline bool all_within_fixed(const double* p, double lim) {
-  static_assert(N % 2 == 0, "whole SSE2 packets only");
-  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-  const __m128d l = _mm_set1_pd(lim);
-  __m128d bad = _mm_setzero_pd();
-  for (int i = 0; i < N; i += 2)  // cmpnle: not (|x| <= lim), true for NaN
-    bad = _mm_or_pd(bad, _mm_cmpnle_pd(_mm_and_pd(_mm_load_pd(p + i), abs_mask), l));
-  return _mm_movemask_pd(bad) == 0;
-}
-// 0 * x is +-0 for finite x and NaN for NaN and inf; or-ing the +-0s and NaNs
-// of all entries gives a NaN (all-ones exponent, nonzero mantissa) exactly when
-// one entry is not finite: 3 instructions per packet (zero, multiply by the
-// entries read from memory, or).
-template <int N>
-inline bool all_finite_fixed(const double* p) {
-  static_assert(N % 2 == 0, "whole SSE2 packets only");
-  __m128d bad = _mm_setzero_pd();
-  for (int i = 0; i < N; i += 2) bad = _mm_or_pd(bad, _mm_mul_pd(_mm_setzero_pd(), _mm_load_pd(p + i)));
-  return _mm_movemask_pd(_mm_cmpunord_pd(bad, bad)) == 0;
-}
-}  // namespace detail
-#endif
-
-// Exactly the scalar predicates, lane by
-// lane (tests/hot_path_test.cpp checks them against the scalar loops):
-//  all_within(x, lim): every |x_i| <= lim (false for NaN);
-//  all_finite(x): x.allFinite() (no NaN, no inf).
 inline bool all_within(const StateVec& x, double lim) {
   const double* p = x.data();
   const int n = static_cast<int>(x.size());
-  int i = 0;
-#if defined(__SSE2__)
-  if (n == 18) return detail::all_within_fixed<18>(p, lim);
-  if (n == 16) return detail::all_within_fixed<16>(p, lim);
-  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-  const __m128d l = _mm_set1_pd(lim);
-  __m128d bad = _mm_setzero_pd();
-  for (; i + 2 <= n; i += 2)  // cmpnle: not (|x| <= lim), true for NaN
-    bad = _mm_or_pd(bad, _mm_cmpnle_pd(_mm_and_pd(_mm_loadu_pd(p + i), abs_mask), l));
-  if (_mm_movemask_pd(bad) != 0) return false;
-#endif
   bool ok = true;
-  for (; i < n; ++i) ok &= std::fabs(p[i]) <= lim;
+  for (int i = 0; i < n; ++i) ok &= std::fabs(p[i]) <= lim;
   return ok;
 }
 
-// Finite is |x| <= DBL_MAX (false for NaN and inf), the same check, except
-// for the closed loop's lengths.
-inline bool all_finite(const StateVec& x) {
-#if defined(__SSE2__)
-  if (x.size() == 18) return detail::all_finite_fixed<18>(x.data());
-  if (x.size() == 16) return detail::all_finite_fixed<16>(x.data());
-#endif
-  return all_within(x, std::numeric_limits<double>::max());
+// Finite is |x| <= DBL_MAX (false for NaN and inf).
+inline bool all_finite(const StateVec& x) { return all_within(x, std::numeric_limits<double>::max()); }
+
+// The first entry of x that is NaN, inf or beyond the sane bound; -1 if none.
+inline int first_divergent(const StateVec& x, double bound) {
+  for (int i = 0; i < x.size(); ++i)
+    if (!std::isfinite(x[i]) || std::fabs(x[i]) > bound) return i;
+  return -1;
 }
+
+// NaN/Inf or a state beyond the sane bound: the offending index or -1. Once
+// per step: |x_i| <= lim = min(bound, DBL_MAX) (formed once per run) is false
+// exactly for NaN, inf and beyond-bound entries.
+class DivergenceCheck {
+ public:
+  explicit DivergenceCheck(double bound)
+      : bound_(bound), lim_(std::min(bound, std::numeric_limits<double>::max())) {}
+  int index(const StateVec& x) const { return all_within(x, lim_) ? -1 : first_divergent(x, bound_); }
+
+ private:
+  double bound_, lim_;
+};
 
 }  // namespace usv

@@ -1,12 +1,12 @@
-// cos and sin of one argument without a libm call, for the headings of the hot
-// path (core/math.hpp's heading_cos_sin). The FreeBSD/fdlibm scheme: x reduced
+// cos and sin of one argument without a libm call, for the vessel's heading
+// (VesselState::heading, core/types.hpp: once per closed-loop stage). The FreeBSD/fdlibm scheme: x reduced
 // by n pi/2 (n = nearest integer of x 2/pi, pi/2 in a 33-bit head and a tail,
 // Cody-Waite, with the rounding of the reduced argument carried as y), then the
 // fdlibm minimax kernels __kernel_sin, __kernel_cos on [-pi/4, pi/4] (errors
 // below 1 ulp there) and the quadrant n mod 4. For |x| <= kFastSinCosMax the
 // head n pio2_1 is exact (n < 2^20, 33 + 20 bits) and the reduction error is
 // below 2^-80 |n|, so the results are within ~1 ulp of the exact values
-// (tests/hot_path_test.cpp checks <= 2 ulp against sinl/cosl, plus
+// (tests/kernels_test.cpp checks <= 2 ulp against sinl/cosl, plus
 // 2^-60 absolute near the zeros); beyond, NaN and inf, std::cos/std::sin.
 // ~50 instructions instead of glibc's ~90 for the pair; SSE2 only (the
 // rounding to an integer by the 1.5 2^52 trick, no roundsd).
