@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 #include "core/types.hpp"
@@ -25,21 +26,43 @@ namespace detail {
 
 // The vector updates of a step, over the n entries of contiguous arrays. One
 // plain loop for every length: GCC vectorises it (two doubles per SSE2
-// packet at -O2 and above) with the trip count known only at run time, so a
-// closed loop of any size takes the same code. The operations per entry are
-// those of the Eigen expressions x + c k and x + (h/6) (((k1 + 2 k2) + 2 k3) +
-// k4), so the result is the same bit for bit as evaluating them
-// (tests/rk4_test.cpp, every length up to kMaxStateSize).
-inline void rk4_stage_state(int n, double c, const double* __restrict x, const double* __restrict k,
-                            double* __restrict out) {
+// packet at -O2 and above, unrolled by 4 packets) with the trip count known
+// only at run time, so a closed loop of any size takes the same code. The
+// operations per entry are those of the Eigen expressions x + c k and
+// x + (h/6) (((k1 + 2 k2) + 2 k3) + k4), so the result is the same bit for bit
+// as evaluating them (tests/rk4_test.cpp, every length up to kMaxStateSize).
+// A16: the arrays are 16-byte aligned (a StateVec's storage is a fixed-capacity
+// array that Eigen aligns), so the packets are read as memory operands.
+template <bool A16, class T>
+T* assume_aligned16(T* p) {
+  if constexpr (A16) return static_cast<T*>(__builtin_assume_aligned(p, 16));
+  return p;
+}
+template <bool A16>
+void rk4_stage_state(int n, double c, const double* __restrict x, const double* __restrict k,
+                     double* __restrict out) {
+  x = assume_aligned16<A16>(x);
+  k = assume_aligned16<A16>(k);
+  out = assume_aligned16<A16>(out);
+#pragma GCC unroll 4
   for (int i = 0; i < n; ++i) out[i] = x[i] + c * k[i];
 }
 // out may be x (rk4_step): each entry reads only its own x[i].
-inline void rk4_combine(int n, double h6, const double* x, const double* __restrict k1,
-                        const double* __restrict k2, const double* __restrict k3, const double* __restrict k4,
-                        double* out) {
+template <bool A16>
+void rk4_combine(int n, double h6, const double* x, const double* __restrict k1, const double* __restrict k2,
+                 const double* __restrict k3, const double* __restrict k4, double* out) {
+  x = assume_aligned16<A16>(x);
+  k1 = assume_aligned16<A16>(k1);
+  k2 = assume_aligned16<A16>(k2);
+  k3 = assume_aligned16<A16>(k3);
+  k4 = assume_aligned16<A16>(k4);
+  out = assume_aligned16<A16>(out);
+#pragma GCC unroll 4
   for (int i = 0; i < n; ++i) out[i] = x[i] + h6 * (((k1[i] + 2.0 * k2[i]) + 2.0 * k3[i]) + k4[i]);
 }
+
+// A StateVec's entries start at its own address, at Eigen's alignment.
+static_assert(alignof(StateVec) >= 16, "StateVec storage is not 16-byte aligned");
 
 }  // namespace detail
 
@@ -57,15 +80,16 @@ void rk4_step_to(F&& f, double t, double h, double t_end, const Vec& x, const Ve
   const int n = static_cast<int>(x.size());
   eigen_assert(k1.size() == n && w.tmp.size() == n && w.k2.size() == n && w.k3.size() == n && w.k4.size() == n &&
                out.size() == n);
+  constexpr bool a16 = std::is_same_v<Vec, StateVec>;
   const double h2 = 0.5 * h;
   const double tm = t + h2;
-  detail::rk4_stage_state(n, h2, x.data(), k1.data(), w.tmp.data());
+  detail::rk4_stage_state<a16>(n, h2, x.data(), k1.data(), w.tmp.data());
   f(tm, w.tmp, w.k2);
-  detail::rk4_stage_state(n, h2, x.data(), w.k2.data(), w.tmp.data());
+  detail::rk4_stage_state<a16>(n, h2, x.data(), w.k2.data(), w.tmp.data());
   f(tm, w.tmp, w.k3);
-  detail::rk4_stage_state(n, h, x.data(), w.k3.data(), w.tmp.data());
+  detail::rk4_stage_state<a16>(n, h, x.data(), w.k3.data(), w.tmp.data());
   f(t_end, w.tmp, w.k4);
-  detail::rk4_combine(n, h / 6.0, x.data(), k1.data(), w.k2.data(), w.k3.data(), w.k4.data(), out.data());
+  detail::rk4_combine<a16>(n, h / 6.0, x.data(), k1.data(), w.k2.data(), w.k3.data(), w.k4.data(), out.data());
 }
 
 template <class F, class Vec>

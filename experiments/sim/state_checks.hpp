@@ -1,26 +1,25 @@
 // The run loop's once-per-step state checks (experiments/sim/simulation.cpp):
 //  all_within(x, lim): every |x_i| <= lim (false for NaN);
 //  all_finite(x): x.allFinite() (no NaN, no inf).
-// One plain loop for every length, without an early exit, so that GCC may
-// vectorise it (tests/state_checks_test.cpp checks both against the
-// definitions on NaN, inf, bounds, every length and every position of the
-// offending entry).
+// One form for every length, two lanes at a time (core/kernels/abs_within.hpp;
+// tests/state_checks_test.cpp checks both against the definitions on NaN,
+// inf, bounds, every length and every position of the offending entry).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "core/kernels/abs_within.hpp"
 #include "core/types.hpp"
 
 namespace usv {
 
+// A StateVec's entries start at its own address, at Eigen's alignment.
+static_assert(alignof(StateVec) >= 16, "StateVec storage is not 16-byte aligned");
+
 inline bool all_within(const StateVec& x, double lim) {
-  const double* p = x.data();
-  const int n = static_cast<int>(x.size());
-  bool ok = true;
-  for (int i = 0; i < n; ++i) ok &= std::fabs(p[i]) <= lim;
-  return ok;
+  return all_abs_within(x.data(), static_cast<int>(x.size()), lim);
 }
 
 // Finite is |x| <= DBL_MAX (false for NaN and inf).
