@@ -41,16 +41,16 @@ Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec,
 }
 
 Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
-  return control_impl(in, x, dx, rec, info);
+  return control_impl(in, vessel_state(x), x, dx, rec, info);
 }
 
 // control() and plant_derivative() as always-inline bodies: a node evaluates
 // both (node_derivative) without two more call frames per step; the public
 // functions are these bodies.
-[[gnu::always_inline]] inline Vec3 ClosedLoop::control_impl(const TimeInputs& in, const StateVec& x, StateVec& dx,
-                                                           Sample* rec, StepInfo* info) const {
+[[gnu::always_inline]] inline Vec3 ClosedLoop::control_impl(const TimeInputs& in, const VesselState& vs,
+                                                           const StateVec& x, StateVec& dx, Sample* rec,
+                                                           StepInfo* info) const {
   const double t = in.t;
-  const VesselState vs = vessel_state(x);
   const RefPoint& ref = in.ref;
   DisturbanceEstimate est;
   const double* xo = x.data() + 6 + nc_;
@@ -102,12 +102,11 @@ void ClosedLoop::plant_derivative(double t, const StateVec& x, const Vec3& tau, 
 
 void ClosedLoop::plant_derivative(const TimeInputs& in, const StateVec& x, const Vec3& tau, StateVec& dx,
                                   StepInfo* info) const {
-  plant_impl(in, x, tau, dx, info);
+  plant_impl(in, vessel_state(x), tau, dx, info);
 }
 
-[[gnu::always_inline]] inline void ClosedLoop::plant_impl(const TimeInputs& in, const StateVec& x, const Vec3& tau,
-                                                         StateVec& dx, StepInfo* info) const {
-  const VesselState vs = vessel_state(x);
+[[gnu::always_inline]] inline void ClosedLoop::plant_impl(const TimeInputs& in, const VesselState& vs,
+                                                         const Vec3& tau, StateVec& dx, StepInfo* info) const {
   const Vec3& tau_d = in.tau_d;
   Vec3 eta_dot, nu_dot;
   vessel_.derivative(vs, tau, tau_d, eta_dot, nu_dot);
@@ -125,8 +124,9 @@ void ClosedLoop::derivative(double t, const StateVec& x, StateVec& dx, Sample* r
 
 void ClosedLoop::node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec,
                                  StepInfo* info) const {
-  const Vec3 tau = control_impl(in, x, dx, rec, info);
-  plant_impl(in, x, tau, dx, info);
+  const VesselState vs = vessel_state(x);
+  const Vec3 tau = control_impl(in, vs, x, dx, rec, info);
+  plant_impl(in, vs, tau, dx, info);
 }
 
 }  // namespace usv

@@ -71,8 +71,10 @@ class ClosedLoop {
   const Scenario& scenario() const { return s_; }
 
  private:
-  Vec3 control_impl(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
-  void plant_impl(const TimeInputs& in, const StateVec& x, const Vec3& tau, StateVec& dx, StepInfo* info) const;
+  // vs = vessel_state(x), formed once by the caller (a node uses it twice).
+  Vec3 control_impl(const TimeInputs& in, const VesselState& vs, const StateVec& x, StateVec& dx, Sample* rec,
+                    StepInfo* info) const;
+  void plant_impl(const TimeInputs& in, const VesselState& vs, const Vec3& tau, StateVec& dx, StepInfo* info) const;
   // A node (recorded): control() then plant_derivative().
   void node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
   // An RK stage, nothing recorded: control() and plant_derivative() fused, the
