@@ -60,7 +60,7 @@ TEST(RunLoopPath, EveryControllerObserverPairTakesTheOneRk4Path) {
 }
 
 TEST(RunLoopPath, Dp5AndSampledDataGoThroughTheStepperInterface) {
-  for (const std::string& observer : {"neso", "ndob"}) {
+  for (const char* observer : {"neso", "ndob"}) {
     json dp5 = pair_scenario("binn_ntsm", observer);
     dp5["simulation"]["integrator"] = "dp5";
     json sampled = pair_scenario("binn_ntsm", observer);

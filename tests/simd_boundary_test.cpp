@@ -53,7 +53,9 @@ TEST(SimdBoundary, IntrinsicsOnlyInCoreKernelsAndNoAsmAnywhere) {
       ss << in.rdbuf();
       const std::string text = ss.str();
       const bool in_kernels = rel.rfind("core/kernels/", 0) == 0;
-      if (!in_kernels) EXPECT_FALSE(has_intrinsics(text)) << rel << ": SIMD intrinsics outside core/kernels/";
+      if (!in_kernels) {
+        EXPECT_FALSE(has_intrinsics(text)) << rel << ": SIMD intrinsics outside core/kernels/";
+      }
       EXPECT_FALSE(has_asm(text)) << rel << ": inline asm";
       ++scanned;
       kernels += in_kernels && has_intrinsics(text);
