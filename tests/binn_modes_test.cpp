@@ -157,7 +157,7 @@ TEST(BinnModes, SteadyStartPutsTheNeuronsAtTheSteadyStateOfTheInitialInput) {
   EXPECT_EQ(x0[8], 0.0);
 }
 
-// The boundary layer by the reciprocal of sat_delta (fifth hot-path round):
+// The boundary layer by the reciprocal of sat_delta (a multiplication, not a division):
 // fl(x fl(1/d)) is within (2u + u^2)|x/d| of x/d and fl(x/d) within u|x/d|,
 // so the two differ by at most 3u|x/d| <= 3u(1 + u)|q| (u = 2^-53); for a subnormal sat_delta, whose
 // reciprocal is infinite, the quotient itself. Ground: sat(s1) at s1 = 0
