@@ -1,14 +1,34 @@
 #!/usr/bin/env bash
-# Installs everything usvbench needs on a fresh Debian 12 machine (all from
-# Debian's archive). Safe to run again: it only installs what is missing.
+# Installs what usvbench needs on a fresh Debian 12 machine (all from Debian's
+# archive). Safe to run again: it only installs what is missing.
+#
+#   bash scripts/bootstrap.sh          what `usvbench` itself needs: compiler, CMake, the
+#                                      libraries of the usvbench target, matplotlib for figures
+#   bash scripts/bootstrap.sh --test   also the test suite's extras: fuzzing (clang, libFuzzer),
+#                                      Open MPI (usvbench-mpi and its tests), valgrind
+#                                      (instruction counts)
 set -euo pipefail
-packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libnlopt-cxx-dev libbenchmark-dev
-          libgtest-dev libcli11-dev python3-matplotlib python3-numpy
-          clang-14 libfuzzer-14-dev libomp-14-dev)  # the last three: scripts/fuzz.sh
-# Open MPI for usvbench-mpi (Monte Carlo and tuning over the ranks of an MPI job).
-packages+=(libopenmpi-dev openmpi-bin)
-# valgrind for scripts/instructions.sh (instructions per closed-loop derivative, callgrind).
-packages+=(valgrind)
+
+# The usvbench target and its figures. libbenchmark-dev and libgtest-dev are small and
+# configure asks for them by default (`usvbench bench`, the test targets).
+packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libnlopt-cxx-dev libcli11-dev
+          libbenchmark-dev libgtest-dev python3-matplotlib python3-numpy)
+
+# With --test: one line per purpose; add a package to the line it serves.
+test_packages=(
+  clang-14 libfuzzer-14-dev libomp-14-dev  # scripts/fuzz.sh: the libFuzzer harnesses of fuzz/
+  libopenmpi-dev openmpi-bin               # usvbench-mpi and the MPI tests under mpirun
+  valgrind                                 # callgrind: scripts/instructions.sh, claim C10 of `usvbench bench`
+)
+
+usage() { echo "usage: bash scripts/bootstrap.sh [--test]" >&2; exit 2; }
+case "${1-}" in
+  "") ;;
+  --test) packages+=("${test_packages[@]}") ;;
+  *) usage ;;
+esac
+[ $# -le 1 ] || usage
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

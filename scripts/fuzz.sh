@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-60}
-command -v clang++-14 >/dev/null || { echo "fuzz.sh: needs clang-14 (bash scripts/bootstrap.sh)"; exit 2; }
+command -v clang++-14 >/dev/null || { echo "fuzz.sh: needs clang-14 (bash scripts/bootstrap.sh --test)"; exit 2; }
 
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUSVBENCH_FUZZ=ON \
   -DUSVBENCH_BUILD_TESTS=OFF -DUSVBENCH_BUILD_BENCHMARKS=OFF >/dev/null
