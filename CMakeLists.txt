@@ -11,6 +11,7 @@ endif()
 option(USVBENCH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(USVBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(USVBENCH_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(USVBENCH_PCH "Precompile the heavy third-party headers (nlohmann-json, Eigen, CLI11)" ON)
 option(USVBENCH_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang; see scripts/fuzz.sh)" OFF)
 
 # A missing dependency stops configure with the Debian package that provides it.
@@ -18,7 +19,7 @@ macro(usv_require pkg debian)
   find_package(${pkg} ${ARGN} QUIET)
   if(NOT ${pkg}_FOUND)
     message(FATAL_ERROR "usvbench needs ${pkg}: install it with `apt-get install -y ${debian}` "
-                        "(or run `bash scripts/bootstrap.sh`).")
+                        "(or run `bash scripts/bootstrap.sh`, with --test for the test extras).")
   endif()
 endmacro()
 
@@ -36,6 +37,9 @@ endif()
 find_package(Python3 COMPONENTS Interpreter)
 
 set(USV_WARNINGS -Wall -Wextra -Wpedantic)
+if(USVBENCH_PCH)
+  list(APPEND USV_WARNINGS -Winvalid-pch)  # a precompiled header that cannot be used says so
+endif()
 # The math functions need not set errno (no code reads errno after them): sqrt
 # is then the one instruction, without the compare and branch to the library
 # call that would set EDOM for a negative argument. The values are unchanged.
@@ -71,12 +75,37 @@ target_compile_definitions(usvbench_core PUBLIC USVBENCH_PYTHON="/usr/bin/python
 set_source_files_properties(core/data_dir.cpp PROPERTIES
   COMPILE_DEFINITIONS USVBENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# Precompiled headers: nlohmann-json (every source includes it through core/params.hpp),
+# Eigen (core/types.hpp) and CLI11 (cli/) are most of each translation unit's compile
+# time; parsed once per target, they take a clean build of `usvbench` from ~7 to ~2 CPU
+# minutes (docs/performance.md, "Build time"). With ccache, set
+# CCACHE_SLOPPINESS=pch_defines,time_macros so that it caches these builds too.
+set(USV_PCH_HEADERS <nlohmann/json.hpp> <Eigen/Core> <algorithm> <cmath> <cstdio> <filesystem> <functional>
+    <map> <memory> <optional> <stdexcept> <string> <vector>)
+if(USVBENCH_PCH)
+  target_precompile_headers(usvbench_core PRIVATE ${USV_PCH_HEADERS})
+endif()
+
+# Recorded closed-loop states and the computational claim C10 (benchmarks/bench_states.*,
+# bench_claim.*, bench_instructions.*) need no benchmark library: a library of their own,
+# which the benchmark family and the tests both link in every configuration.
+add_library(usvbench_bench_states STATIC benchmarks/bench_states.cpp benchmarks/bench_claim.cpp
+            benchmarks/bench_instructions.cpp)
+target_link_libraries(usvbench_bench_states PUBLIC usvbench_core)
+target_compile_options(usvbench_bench_states PRIVATE ${USV_WARNINGS})
+if(USVBENCH_PCH)
+  target_precompile_headers(usvbench_bench_states REUSE_FROM usvbench_core)
+endif()
+
 # The command line: cli/main.cpp (main, dispatch, exit codes) and one cli/commands_*.cpp
 # per group of subcommands; usvbench and usvbench-mpi both compile all of them.
 file(GLOB USV_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(usvbench ${USV_CLI_SOURCES})
 target_link_libraries(usvbench PRIVATE usvbench_core CLI11::CLI11)
 target_compile_options(usvbench PRIVATE ${USV_WARNINGS})
+if(USVBENCH_PCH)
+  target_precompile_headers(usvbench PRIVATE ${USV_PCH_HEADERS} <CLI/CLI.hpp>)
+endif()
 if(USVBENCH_BUILD_BENCHMARKS)
   # `usvbench bench` runs the benchmark family in-process (benchmarks/bench_runner.*).
   target_link_libraries(usvbench PRIVATE usvbench_bench benchmark::benchmark)
@@ -98,6 +127,9 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(usvbench-mpi PRIVATE USVBENCH_CLI_MAIN=run_cli)
   target_link_libraries(usvbench-mpi PRIVATE usvbench_mpi CLI11::CLI11)
   target_compile_options(usvbench-mpi PRIVATE ${USV_WARNINGS})
+  if(USVBENCH_PCH)
+    target_precompile_headers(usvbench-mpi PRIVATE ${USV_PCH_HEADERS} <CLI/CLI.hpp>)
+  endif()
 elseif(USVBENCH_MPI)
   message(STATUS "MPI not found: usvbench-mpi is not built (apt-get install -y libopenmpi-dev openmpi-bin)")
 endif()
@@ -105,6 +137,9 @@ endif()
 if(USVBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(USVBENCH_PCH)
+    target_precompile_headers(usvbench_tests REUSE_FROM usvbench_core)
+  endif()
 endif()
 if(USVBENCH_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -25,8 +25,11 @@ configure_file(bench_build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/bench_build_i
 
 add_library(usvbench_bench STATIC bench_suite.cpp bench_runner.cpp bench_timing.cpp montecarlo_benchmark.cpp)
 target_include_directories(usvbench_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(usvbench_bench PUBLIC usvbench_core benchmark::benchmark)
+target_link_libraries(usvbench_bench PUBLIC usvbench_bench_states benchmark::benchmark)
 target_compile_options(usvbench_bench PRIVATE ${USV_WARNINGS})
+if(USVBENCH_PCH)
+  target_precompile_headers(usvbench_bench REUSE_FROM usvbench_core)
+endif()
 
 add_executable(usvbench_benchmarks benchmarks_main.cpp closed_loop_benchmark.cpp tune_benchmark.cpp)
 target_link_libraries(usvbench_benchmarks PRIVATE usvbench_bench benchmark::benchmark)

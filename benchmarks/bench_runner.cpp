@@ -16,7 +16,8 @@
 #include "core/interrupt.hpp"
 #include "experiments/io/figures.hpp"
 #include "bench_build_info.hpp"
-#include "experiments/reproduce/bench_claim.hpp"
+#include "benchmarks/bench_claim.hpp"
+#include "benchmarks/bench_instructions.hpp"
 #include "experiments/io/output_dir.hpp"
 #include "experiments/sim/scenario.hpp"
 
@@ -116,8 +117,15 @@ int run_bench(const BenchOptions& opt) {
   dir.write_text("timing.csv", timing_csv(rows));
   std::string md = timing_md(rows, bj.value("context", json::object()));
   if (opt.filter.empty()) {
-    // The full run also evaluates the paper's computational claim (experiments/reproduce/bench_claim.hpp).
-    const ClaimResult c10 = evaluate_binn_cost_claim();
+    // The full run also evaluates the paper's computational claim (benchmarks/bench_claim.hpp):
+    // interleaved control-update timings, and instruction counts where valgrind is installed.
+    const ControlCosts costs = measure_control_costs();
+    DerivativeInstructions ins;
+    if (opt.usvbench_exe.empty())
+      ins.note = "no usvbench executable to run under callgrind";
+    else
+      ins = count_c10_instructions(opt.usvbench_exe);
+    const ClaimResult c10 = binn_cost_claim(costs, ins);
     dir.write_json("claim_c10.json", claims_json({c10}));
     md += "\n## Claim " + c10.id + ": " + c10.verdict + "\n\n" + c10.claim + ".\n\nMeasurement: " + c10.measurement +
           "\n\nNumbers: " + c10.numbers + "\n";

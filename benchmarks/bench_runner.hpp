@@ -6,7 +6,9 @@
 //   timing.md    controller x observer tables (control update: median and min-max ns, share of a
 //                1 ms / 10 ms control period; derivative; RK4 step), whole runs, scaling, Monte Carlo
 //   figures/timing.png  grouped bars with min-max whiskers (analysis/plot_timing.py)
-//   claim_c10.json      without --filter only: the computational claim C10 (experiments/reproduce/bench_claim.hpp)
+//   claim_c10.json      without --filter only: the computational claim C10 (benchmarks/bench_claim.hpp):
+//                       interleaved control-update medians and, where valgrind is installed,
+//                       callgrind instructions per closed-loop derivative (bench_instructions.hpp)
 // Every file goes to a temporary name first and is renamed into place.
 #pragma once
 
@@ -25,6 +27,7 @@ struct BenchOptions {
   int repetitions = 1;
   std::vector<std::string> benchmark_args;  // further --benchmark_* flags, passed through
   bool figures = true;
+  std::string usvbench_exe;                 // run under callgrind for C10; empty: not counted
 };
 
 // Runs and writes the files; returns the number of benchmarks run. Throws

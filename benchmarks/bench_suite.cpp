@@ -6,7 +6,7 @@
 #include <memory>
 #include <mutex>
 
-#include "experiments/reproduce/bench_states.hpp"
+#include "benchmarks/bench_states.hpp"
 #include "experiments/run/run.hpp"
 #include "integrators/rk4.hpp"
 

@@ -1,6 +1,8 @@
 // usvbench bench: the Google Benchmark family in-process (benchmarks/bench_runner.hpp);
 // without USVBENCH_HAVE_BENCHMARKS the subcommand exists and reports it was not built.
 #include <cstdio>
+#include <filesystem>
+#include <system_error>
 #include <string>
 
 #include "cli/commands.hpp"
@@ -26,6 +28,10 @@ class BenchCommand : public Command {
     bo.repetitions = reps;
     bo.benchmark_args = sub->remaining();
     bo.figures = !no_figures;
+    // This executable, which C10 runs under callgrind (`usvbench simulate`).
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) bo.usvbench_exe = self.string();
     const usv::OutputLock lock(out, usv::ResultKind::bench);
     usv::bench::run_bench(bo);
     return kExitOk;

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <set>
 
-#include "experiments/reproduce/bench_states.hpp"
+#include "benchmarks/bench_states.hpp"
 
 #ifdef USVBENCH_HAVE_BENCHMARKS
 #include "benchmarks/bench_runner.hpp"

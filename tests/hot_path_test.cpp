@@ -48,7 +48,7 @@
 #include "core/math.hpp"
 #include "core/power.hpp"
 #include "disturbances/sinusoids.hpp"
-#include "experiments/reproduce/bench_states.hpp"
+#include "benchmarks/bench_states.hpp"
 #include "experiments/sim/closed_loop.hpp"
 #include "experiments/sim/state_checks.hpp"
 #include "integrators/rk4.hpp"

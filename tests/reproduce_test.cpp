@@ -50,8 +50,9 @@ TEST(Reproduce, ShortHorizonWritesRunsSummaryClaimsFiguresAndReports) {
   const std::string summary = slurp(dir + "/summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 29);
   const json claims = load_json_file(dir + "/claims.json");
-  ASSERT_EQ(claims.size(), 10u);  // C1-C9 from the runs, C10 from timed control updates
-  EXPECT_EQ(claims[9]["id"], "C10");
+  // C1-C9 from the runs; C10 (a timing of this machine) is `usvbench bench`'s, not the reproduction's.
+  ASSERT_EQ(claims.size(), 9u);
+  EXPECT_EQ(claims[8]["id"], "C9");
   for (const auto& c : claims) EXPECT_FALSE(c["numbers"].get<std::string>().empty()) << c["id"];
   // C1's verdict from the written runs, by its definition: binn_ntsm settles (into the band)
   // strictly earlier than smc; a run that never settles or diverged counts as never.
@@ -88,6 +89,17 @@ TEST(Reproduce, ShortHorizonWritesRunsSummaryClaimsFiguresAndReports) {
   EXPECT_NE(html.find("<table>"), std::string::npos);
   EXPECT_NE(html.find("<img src=\"figures/fig6_circle_tracking.png\""), std::string::npos);
   EXPECT_NE(md.find("shortened horizon"), std::string::npos);
+  EXPECT_NE(md.find("`usvbench bench` evaluates it"), std::string::npos);
+
+  // claims.json depends on the scenarios alone: the same bytes with another thread count.
+  const std::string again = dir + "_1thread";
+  fs::remove_all(again);
+  o.out = again;
+  o.threads = 1;
+  o.figures = false;
+  reproduce(o);
+  EXPECT_EQ(slurp(again + "/claims.json"), slurp(dir + "/claims.json"));
+  fs::remove_all(again);
 }
 
 RunMetrics metrics_with(double settling, double rms, double chat_u, double chat_r) {

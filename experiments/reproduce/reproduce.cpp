@@ -15,7 +15,6 @@
 #include "analysis/report.hpp"
 #include "core/interrupt.hpp"
 #include "experiments/io/figures.hpp"
-#include "experiments/reproduce/bench_claim.hpp"
 #include "experiments/reproduce/claim_robustness.hpp"
 #include "experiments/io/output_dir.hpp"
 #include "experiments/io/progress.hpp"
@@ -137,6 +136,10 @@ void write_report(const std::string& dir, const std::vector<ReproductionRun>& pl
               "tau_r of the proposed law with the printed gains is ill-conditioned (its yaw term takes sig^(1/3) of "
               "ve', which is of order 1e-9), so positions agree to below a millimetre between accurate integrations "
               "while tau_r may not. A verdict that changes is marked NOT ROBUST with the numbers behind it.");
+  r.paragraph("The paper's computational claim C10 (conclusion 2: the BINN lowers the computational cost) is a "
+              "measurement of this machine, not of the runs: `usvbench bench` evaluates it (instruction counts with "
+              "callgrind, interleaved timings beside them) and writes claim_c10.json, so that this folder depends on "
+              "the scenarios alone.");
   r.heading("Metrics of every run");
   rows.clear();
   const Metric shown[] = {Metric::settling_time, Metric::settling_time_velocity, Metric::rms_ep_steady,
@@ -244,11 +247,6 @@ int reproduce(const ReproduceOptions& opt) {
     for (std::size_t k = 0; k < variants.size(); ++k)
       if (!verr[k].empty()) throw std::runtime_error(run_dir(plan[variants[k].plan_index]) + " (robustness): " + verr[k]);
     assess_robustness(claims, plan, by_key, variants, vm);
-  }
-  {  // C10, the computational claim: timed control updates (experiments/reproduce/bench_claim.hpp)
-    ControlCostOptions co;
-    if (opt.t_final) co.t_final = *opt.t_final;
-    claims.push_back(evaluate_binn_cost_claim(co));
   }
   write_file_atomic(opt.out + "/summary.csv", summary_csv(plan, typed));
   write_file_atomic(opt.out + "/summary.json", summary.dump(2) + "\n");

@@ -3,7 +3,7 @@
 // states recorded from a paper run with that controller/observer, so that the
 // branches and sig()/fal() regimes are those a real run visits. Shared by the
 // Google Benchmark suite (benchmarks/bench_suite.*) and the computational
-// claim C10 (experiments/reproduce/bench_claim.*); needs no benchmark library.
+// claim C10 (benchmarks/bench_claim.*); needs no benchmark library.
 #pragma once
 
 #include <memory>

@@ -5,11 +5,15 @@
 // (ClosedLoop::control: controller + NESO) of binn_ntsm with BINN derivatives
 // against ntsm (the same law with exact analytic derivatives) and binn_ntsm
 // with first-order-filter derivatives, over ~1000 closed-loop states recorded
-// from a paper_straight run of each, timed with std::chrono.
+// from a paper_straight run of each, timed with std::chrono in interleaved
+// repetitions, and, where valgrind is installed, instructions per closed-loop
+// derivative counted by callgrind (benchmarks/bench_instructions.hpp).
 //
-// Verdict (documented noise margin m, default 10 %): with r = binn / exact,
-//   r < 1 - m  "holds", r > 1 + m  "does not hold", otherwise "inconclusive".
-// The reproduction adds the result to claims.json.
+// Verdict (documented margin m, default 10 %): with r = binn / exact, of the
+// instruction counts when they were measured (stable on a shared machine), else
+// of the median times: r < 1 - m "holds", r > 1 + m "does not hold", otherwise
+// "inconclusive". `usvbench bench` writes the result to claim_c10.json; the
+// reproduction (claims.json) does not time anything.
 #pragma once
 
 #include <string>
@@ -37,14 +41,21 @@ struct ControlCosts {
   ControlCost binn, exact, filtered;
 };
 
+// Instructions per closed-loop derivative of the same three configurations
+// (callgrind); measured false when valgrind is absent or the count failed
+// (`note` says why).
+struct DerivativeInstructions {
+  bool measured = false;
+  double binn = 0, exact = 0, filtered = 0;
+  std::string note;
+};
+
 ControlCosts measure_control_costs(const ControlCostOptions& opt = {});
 
 // "holds" | "does not hold" | "inconclusive" from the two medians.
 std::string binn_cost_verdict(double binn_ns, double exact_ns, double margin = 0.10);
 
-ClaimResult binn_cost_claim(const ControlCosts& costs, double margin = 0.10);
-
-// measure_control_costs + binn_cost_claim.
-ClaimResult evaluate_binn_cost_claim(const ControlCostOptions& opt = {});
+ClaimResult binn_cost_claim(const ControlCosts& costs, const DerivativeInstructions& instructions,
+                            double margin = 0.10);
 
 }  // namespace usv

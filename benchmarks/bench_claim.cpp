@@ -1,4 +1,4 @@
-#include "experiments/reproduce/bench_claim.hpp"
+#include "benchmarks/bench_claim.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "experiments/reproduce/bench_states.hpp"
+#include "benchmarks/bench_states.hpp"
 
 namespace usv {
 
@@ -95,32 +95,39 @@ std::string binn_cost_verdict(double binn_ns, double exact_ns, double margin) {
   return "inconclusive";
 }
 
-ClaimResult binn_cost_claim(const ControlCosts& c, double margin) {
+ClaimResult binn_cost_claim(const ControlCosts& c, const DerivativeInstructions& ins, double margin) {
   ClaimResult r;
   r.id = "C10";
   r.claim =
       "Conclusion (2), section 5: the BINN simplifies the controller design, \"resulting in faster derivation and "
       "smaller computational requirements\" (than differentiating the virtual control analytically)";
+  const std::string rule = " Holds if BINN is cheaper than exact by more than " + num(100 * margin) +
+                           " %, does not hold if dearer by more than " + num(100 * margin) + " %, inconclusive otherwise.";
   r.measurement =
-      "Median time of one control update (ClosedLoop::control: controller + NESO) of binn_ntsm with BINN "
-      "derivatives against ntsm (same law, exact analytic derivatives) and binn_ntsm with filtered derivatives, "
-      "cycled over " + std::to_string(c.binn.states) + " closed-loop states recorded from each configuration's "
-      "paper_straight run, " + std::to_string(c.binn.repetitions) +
-      " interleaved repetitions (std::chrono). Holds if BINN is cheaper than exact by more than " +
-      num(100 * margin) + " %, does not hold if dearer by more than " + num(100 * margin) +
-      " %, inconclusive otherwise (timing noise on a shared machine).";
-  r.verdict = binn_cost_verdict(c.binn.median_ns, c.exact.median_ns, margin);
+      "binn_ntsm with BINN derivatives against ntsm (same law, exact analytic derivatives) and binn_ntsm with "
+      "filtered derivatives, all with NESO: instructions per closed-loop derivative (plant + controller + observer) "
+      "counted by callgrind over paper_straight with RK4, when valgrind is installed; beside them the median time "
+      "of one control update (ClosedLoop::control) cycled over " + std::to_string(c.binn.states) +
+      " closed-loop states recorded from each configuration's paper_straight run, " +
+      std::to_string(c.binn.repetitions) + " interleaved repetitions (std::chrono). The verdict uses the " +
+      (ins.measured ? "instruction counts (stable on a shared machine)." : "median times (valgrind not available).") +
+      rule;
+  r.verdict = ins.measured ? binn_cost_verdict(ins.binn, ins.exact, margin)
+                           : binn_cost_verdict(c.binn.median_ns, c.exact.median_ns, margin);
   auto show = [](const ControlCost& k) {
     return k.label + " " + num(k.median_ns) + " ns [" + num(k.min_ns) + "–" + num(k.max_ns) + "]";
   };
-  r.numbers = show(c.binn) + "; " + show(c.exact) + "; " + show(c.filtered) + "; BINN/exact = " +
-              num(c.binn.median_ns / c.exact.median_ns, "%.3f") + ", BINN/filtered = " +
+  std::string counted;
+  if (ins.measured)
+    counted = "instructions per derivative: " + c.binn.label + " " + num(ins.binn) + ", " + c.exact.label + " " +
+              num(ins.exact) + ", " + c.filtered.label + " " + num(ins.filtered) + ", BINN/exact = " +
+              num(ins.binn / ins.exact, "%.3f") + "; ";
+  else
+    counted = "instructions not counted (" + (ins.note.empty() ? std::string("valgrind not installed") : ins.note) + "); ";
+  r.numbers = counted + "control update: " + show(c.binn) + "; " + show(c.exact) + "; " + show(c.filtered) +
+              "; BINN/exact = " + num(c.binn.median_ns / c.exact.median_ns, "%.3f") + ", BINN/filtered = " +
               num(c.binn.median_ns / c.filtered.median_ns, "%.3f");
   return r;
-}
-
-ClaimResult evaluate_binn_cost_claim(const ControlCostOptions& opt) {
-  return binn_cost_claim(measure_control_costs(opt), opt.margin);
 }
 
 }  // namespace usv

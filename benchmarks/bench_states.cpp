@@ -1,4 +1,4 @@
-#include "experiments/reproduce/bench_states.hpp"
+#include "benchmarks/bench_states.hpp"
 
 #include <algorithm>
 #include <cmath>
