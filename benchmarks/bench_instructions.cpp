@@ -134,7 +134,7 @@ double count_derivative_instructions(const std::string& valgrind, const std::str
   json s = bench_scenario_json(config, paper_scenario_json("paper_straight"));
   s["simulation"]["integrator"] = "rk4";
   s["simulation"]["dt"] = opt.dt;
-  s["simulation"]["output_interval"] = 1.0;
+  s["simulation"]["output_interval"] = opt.t1;  // two or three rows: file output adds almost nothing
   const std::string scenario = work.path() + "/scenario.json";
   write_text(scenario, s.dump(2) + "\n");
   const long long a = total_ir(valgrind, usvbench_exe, scenario, work.path(), opt.t1, 1);

@@ -4,10 +4,11 @@
 // as scripts/instructions.sh.
 //
 // Method: `usvbench simulate` of the configuration on paper_straight (RK4, dt
-// 1e-3, output every 1 s so that file output adds almost nothing) at two
-// horizons t1 < t2 under callgrind; the difference of the total instruction
-// counts (Ir) divided by the derivatives of the extra horizon, 4 per RK4 step x
-// (t2 - t1) / dt. Start-up, parsing and file writing cancel in the difference.
+// 1e-3, a trajectory row every t1 only, so that file output adds almost
+// nothing) at two horizons t1 < t2 under callgrind; the difference of the total
+// instruction counts (Ir) divided by the derivatives of the extra horizon, 4 per
+// RK4 step x (t2 - t1) / dt. Start-up, parsing and file writing cancel in the
+// difference.
 #pragma once
 
 #include <string>
