@@ -78,7 +78,7 @@ set_source_files_properties(core/data_dir.cpp PROPERTIES
 # Precompiled headers: nlohmann-json (every source includes it through core/params.hpp),
 # Eigen (core/types.hpp) and CLI11 (cli/) are most of each translation unit's compile
 # time; parsed once per target instead of once per source, they cut the CPU time of a
-# clean build by about a third (docs/performance.md, "Set-up and build time"). With ccache, set
+# clean build by about a quarter (docs/performance.md, "Set-up and build time"). With ccache, set
 # CCACHE_SLOPPINESS=pch_defines,time_macros so that it caches these builds too.
 set(USV_PCH_HEADERS <nlohmann/json.hpp> <Eigen/Core> <algorithm> <cmath> <cstdio> <filesystem> <functional>
     <map> <memory> <optional> <stdexcept> <string> <vector>)
