@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "controllers/controller.hpp"
-#include "experiments/reproduce/bench_states.hpp"
+#include "benchmarks/bench_states.hpp"
 #include "experiments/sim/closed_loop.hpp"
 #include "float_bits.hpp"
 
