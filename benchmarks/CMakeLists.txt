@@ -23,7 +23,7 @@ string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${USV_BT_UPPER}} ${USV_DIR_CO
 string(REPLACE "\"" "\\\"" USV_BENCH_CXX_FLAGS "${USV_BENCH_CXX_FLAGS}")
 configure_file(bench_build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/bench_build_info.hpp @ONLY)
 
-add_library(usvbench_bench STATIC bench_suite.cpp bench_runner.cpp bench_timing.cpp montecarlo_benchmark.cpp)
+add_library(usvbench_bench STATIC bench_suite.cpp bench_runner.cpp bench_filter.cpp bench_timing.cpp montecarlo_benchmark.cpp)
 target_include_directories(usvbench_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(usvbench_bench PUBLIC usvbench_core benchmark::benchmark)
 target_compile_options(usvbench_bench PRIVATE ${USV_WARNINGS})

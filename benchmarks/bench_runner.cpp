@@ -63,15 +63,41 @@ std::string sanitize_benchmark_json(const std::string& text) {
   return std::regex_replace(text, bad, "$1null");
 }
 
-int run_bench(const BenchOptions& opt) {
+void check_bench_options(const BenchOptions& opt) {
   if (opt.out.empty()) throw InputError("bench: --out DIR is required");
   if (opt.repetitions < 1) throw InputError("bench: --repetitions must be >= 1");
-  for (const auto& a : opt.benchmark_args) {
-    if (a.rfind("--benchmark_", 0) != 0)
-      throw InputError("bench: unknown argument \"" + a + "\" (only --benchmark_* flags are passed through)");
-    for (const char* r : {"--benchmark_out", "--benchmark_filter", "--benchmark_repetitions"})
-      if (a.rfind(r, 0) == 0)
-        throw InputError("bench: " + a + " is set by usvbench bench itself (use --out, --filter, --repetitions)");
+  for (const auto& a : opt.benchmark_args) check_pass_through(a);
+}
+
+bool lists_only(const BenchOptions& opt) {
+  bool list = false;
+  for (const auto& a : opt.benchmark_args)
+    if (a == "--benchmark_list_tests") list = true;
+    else if (a.rfind("--benchmark_list_tests=", 0) == 0) list = truthy(a.substr(a.find('=') + 1));
+  return list;
+}
+
+int run_bench(const BenchOptions& opt) {
+  check_bench_options(opt);
+  register_all();
+  // The names --filter selects, matched in a bounded child process; Google Benchmark then gets them literally.
+  const std::vector<std::string> selected = matching_benchmarks(opt.filter);
+  if (selected.empty())
+    throw InputError("bench: --filter \"" + shown(opt.filter) + "\" matches no benchmark (see --benchmark_list_tests)");
+  std::string spec;
+  for (const auto& n : selected) spec += (spec.empty() ? "^(" : "|") + ere_literal(n);
+  spec += ")$";
+  if (lists_only(opt)) {  // the names, on stdout; nothing is written
+    std::vector<std::string> args = {"usvbench bench"};
+    args.insert(args.end(), opt.benchmark_args.begin(), opt.benchmark_args.end());
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    int argc = static_cast<int>(args.size());
+    benchmark::Initialize(&argc, argv.data());
+    const std::size_t n = benchmark::RunSpecifiedBenchmarks(spec);
+    benchmark::Shutdown();
+    return static_cast<int>(n);
   }
   if (std::string(USVBENCH_BUILD_TYPE) != "Release")
     std::fprintf(stderr,
@@ -83,7 +109,6 @@ int run_bench(const BenchOptions& opt) {
   const std::string json_tmp = dir.staged("bench.json");
   std::vector<std::string> args = {"usvbench bench", "--benchmark_out=" + json_tmp, "--benchmark_out_format=json",
                                    "--benchmark_repetitions=" + std::to_string(opt.repetitions)};
-  if (!opt.filter.empty()) args.push_back("--benchmark_filter=" + opt.filter);
   args.insert(args.end(), opt.benchmark_args.begin(), opt.benchmark_args.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -95,9 +120,9 @@ int run_bench(const BenchOptions& opt) {
   const auto& infos = register_all();
   const auto context = build_context();
   for (const auto& [k, v] : context) benchmark::AddCustomContext(k, v);
-  const std::size_t n = benchmark::RunSpecifiedBenchmarks();
+  const std::size_t n = benchmark::RunSpecifiedBenchmarks(spec);
   benchmark::Shutdown();
-  if (n == 0) throw InputError("bench: --filter \"" + opt.filter + "\" matches no benchmark (see --benchmark_list_tests)");
+  if (n == 0) throw InputError("bench: --filter \"" + shown(opt.filter) + "\" matches no benchmark (see --benchmark_list_tests)");
 
   const std::string raw = [&] {
     std::ifstream in(json_tmp, std::ios::binary);

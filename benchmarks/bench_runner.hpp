@@ -29,7 +29,25 @@ struct BenchOptions {
 
 // Runs and writes the files; returns the number of benchmarks run. Throws
 // InputError on bad options (unknown flag, a filter that matches nothing).
+// With --benchmark_list_tests=true it prints the selected names and writes nothing.
 int run_bench(const BenchOptions& opt);
+// The checks of run_bench that need no benchmark: --out, --repetitions, every pass-through flag and its value.
+void check_bench_options(const BenchOptions& opt);
+// --benchmark_list_tests is given and true: nothing is written (no --out folder either).
+bool lists_only(const BenchOptions& opt);
+
+// ---- bench_filter.cpp ----
+// One pass-through flag: a Google Benchmark flag usvbench does not set, with a valid value; else InputError.
+void check_pass_through(const std::string& arg);
+bool truthy(const std::string& value);
+// The benchmark instance names --filter selects (POSIX extended regex, "" or "all" for every one, a leading
+// '-' negates, as Google Benchmark reads it), matched in a child process killed after 10 s: InputError
+// for an invalid regex or one that takes longer.
+std::vector<std::string> matching_benchmarks(const std::string& filter);
+// `s` as a POSIX extended regex that matches it literally.
+std::string ere_literal(const std::string& s);
+// `v` for a message: at most 200 characters.
+std::string shown(const std::string& v);
 
 // The build facts added to the benchmark context.
 std::map<std::string, std::string> build_context();

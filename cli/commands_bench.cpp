@@ -1,6 +1,7 @@
 // usvbench bench: the Google Benchmark family in-process (benchmarks/bench_runner.hpp);
 // without USVBENCH_HAVE_BENCHMARKS the subcommand exists and reports it was not built.
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "cli/commands.hpp"
@@ -26,7 +27,9 @@ class BenchCommand : public Command {
     bo.repetitions = reps;
     bo.benchmark_args = sub->remaining();
     bo.figures = !no_figures;
-    const usv::OutputLock lock(out, usv::ResultKind::bench);
+    usv::bench::check_bench_options(bo);  // before the folder exists
+    std::optional<usv::OutputLock> lock;
+    if (!usv::bench::lists_only(bo)) lock.emplace(out, usv::ResultKind::bench);
     usv::bench::run_bench(bo);
     return kExitOk;
 #else

@@ -1,13 +1,15 @@
 // `usvbench bench`, end to end with the real binary: one small benchmark
 // (a single control update, short minimum time) writes bench.json (Google
 // Benchmark's JSON with the extended context), timing.csv, timing.md and the
-// figure; a filter matching nothing exits 2 and writes nothing.
+// figure; a filter matching nothing exits 2 and writes nothing; bad
+// pass-through flags and filters are refused before the folder exists.
 #include "test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -84,6 +86,39 @@ TEST_F(BenchCliTest, FilterMatchingNothingExits2AndWritesNothing) {
   EXPECT_EQ(run({"bench", "--out", out.string(), "--filter", "^no_such_benchmark$", "--no-figures"}), 2) << err_;
   EXPECT_NE(err_.find("matches no benchmark"), std::string::npos) << err_;
   EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));
+}
+
+// Google Benchmark's Initialize ends the process with exit 0 on a bad format or time unit; its
+// list mode wrote no JSON ("malformed JSON"); its regex backtracks exponentially on nested
+// repetitions; an invalid regex gave its message and ours. Each: one message, exit 2 or 0, no folder.
+TEST_F(BenchCliTest, PassThroughFlagsAndFiltersAreCheckedBeforeAnythingIsWritten) {
+  const fs::path out = root_ / "b";
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--benchmark_format=garbage"}, {"--benchmark_time_unit=zz"},
+        {"--benchmark_min_time=abc"}, {"--benchmark_list_tests=maybe"}, {"--benchmark_colour=auto"}}) {
+    std::vector<std::string> args = {"bench", "--out", out.string(), "--no-figures"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    EXPECT_EQ(run(args), 2) << bad[0] << ": " << err_;
+    EXPECT_NE(err_.find(bad[0].substr(0, bad[0].find('='))), std::string::npos) << err_;
+    EXPECT_FALSE(fs::exists(out)) << bad[0];
+  }
+  EXPECT_EQ(run({"bench", "--out", out.string(), "--filter", "^control/smc/", "--benchmark_list_tests=true"}), 0) << err_;
+  EXPECT_NE(out_.find("control/smc/neso\n"), std::string::npos) << out_;
+  EXPECT_EQ(out_.find("derivative/"), std::string::npos) << out_;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run({"bench", "--out", out.string(), "--filter", "(", "--no-figures"}), 2) << err_;
+  EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+  EXPECT_NE(err_.find("--filter \"(\": not a valid"), std::string::npos) << err_;
+  EXPECT_FALSE(fs::exists(out));
+  // Exponential backtracking in the matcher: ended after 10 s instead of hanging.
+  EXPECT_EQ(run({"bench", "--out", out.string(), "--filter", "^(([a-z/._:0-9A-Z-]+)+)+@$", "--no-figures"}), 2) << err_;
+  EXPECT_NE(err_.find("matching took more than 10 s"), std::string::npos) << err_;
+  EXPECT_FALSE(fs::exists(out));
+  // A leading '-' selects what does not match, as in Google Benchmark.
+  EXPECT_EQ(run({"bench", "--out", out.string(), "--filter", "-^(control|derivative|rk4_step|run|scaling)/",
+                 "--benchmark_list_tests=true"}), 0) << err_;
+  EXPECT_EQ(out_.rfind("montecarlo/", 0), 0u) << out_;
+  EXPECT_EQ(out_.find("control/"), std::string::npos) << out_;
 }
 
 TEST_F(BenchCliTest, UnknownExtraArgumentExits2) {
