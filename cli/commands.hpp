@@ -13,6 +13,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -24,6 +26,9 @@ namespace usv::cli {
 // 130 / 143 interrupted by SIGINT / SIGTERM (temporaries removed).
 inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitDiverged = 3, kExitIncomplete = 4,
                      kExitBusy = 5, kExitIo = 6;
+
+// The version `usvbench --version` prints (also an item of check_same_setup).
+inline constexpr const char* kVersion = "usvbench 0.1.0";
 
 // The help of the --progress option that simulate, reproduce and montecarlo share.
 inline constexpr const char* kProgressHelp =
@@ -49,6 +54,18 @@ class Command {
   CLI::App* sub = nullptr;
 };
 using CommandPtr = std::unique_ptr<Command>;
+
+// Under usvbench-mpi, every rank must run the same set-up: the command, its
+// options (but --threads, --out, --progress), the bytes of `files`, the
+// `resolved` items (name, digest of what the inputs resolve to), the version,
+// the executable and the plug-ins. Called once the inputs are loaded and
+// checked and before anything is written; a difference is an InputError (exit
+// 2) naming the rank and the item, on every rank (cli/setup_check.cpp,
+// TaskDistributor::check_same_setup). One process: nothing to compare.
+void check_same_setup(const Command& c, int threads, const std::vector<std::string>& files,
+                      const std::vector<std::pair<std::string, std::string>>& resolved);
+// FNV-1a 64 of `text` in hex: the value of a resolved item.
+std::string digest(const std::string& text);
 
 // `progress` is the one value every --progress option writes to (main() applies it
 // before run()).

@@ -11,6 +11,7 @@
 #include "core/io.hpp"
 #include "core/params.hpp"
 #include "experiments/montecarlo/montecarlo.hpp"
+#include "experiments/sweep/sweep.hpp"
 #include "experiments/io/output_lock.hpp"
 #include "experiments/io/progress.hpp"
 #include "experiments/exec/task_distributor.hpp"
@@ -39,6 +40,8 @@ class MonteCarloCommand : public Command {
     if (given("--shard")) parse_shard();
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();
+    check_same_setup(*this, opt.threads, {sweep_file},
+                     {{"the resolved sweep (with the files it names)", digest(usv::load_sweep(sweep_file).source.dump())}});
     // Under usvbench-mpi only the writer rank holds the folder.
     std::optional<usv::OutputLock> lock;
     if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out, usv::ResultKind::montecarlo);

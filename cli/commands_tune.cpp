@@ -19,6 +19,22 @@
 namespace usv::cli {
 namespace {
 
+// The digests of what a tune resolves to, one per section: the files it names
+// (base scenario, sweeps) and --set are in them.
+std::vector<std::pair<std::string, std::string>> resolved_items(const usv::TuneSpec& s) {
+  std::vector<std::pair<std::string, std::string>> items;
+  for (const char* k : {"base", "parameters", "objective", "train", "test"})
+    items.emplace_back(std::string("the resolved ") + k + " (with the files it names)", digest(s.source[k].dump()));
+  const usv::OptimizerSettings& o = s.optimizer;
+  items.emplace_back("the resolved optimizer settings",
+                     o.algorithm + " " + o.polish + " " + usv::format_number(o.polish_fraction) + " " +
+                         o.local_algorithm + " budget " + std::to_string(o.budget) + " " +
+                         usv::format_number(o.xtol_rel) + " " + usv::format_number(o.ftol_rel) + " " +
+                         usv::format_number(o.initial_step) + " " + std::to_string(o.population) + " seed " +
+                         std::to_string(o.seed));
+  return items;
+}
+
 class TuneCommand : public Command {
  public:
   std::string file;
@@ -34,6 +50,7 @@ class TuneCommand : public Command {
     if (!seed.empty()) spec.optimizer.seed = usv::parse_seed(seed, "--seed");
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();
+    check_same_setup(*this, opt.threads, {file}, resolved_items(spec));
     std::optional<usv::OutputLock> lock;
     if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out, usv::ResultKind::tune);
     const auto r = usv::tune(spec, opt);
@@ -69,6 +86,13 @@ class CompareCommand : public Command {
     usv::CompareSpec spec = usv::load_compare(file, b, sd);
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();
+    std::vector<std::pair<std::string, std::string>> resolved;
+    for (const auto& c : spec.controllers)
+      for (auto& [k, v] : resolved_items(c.tune)) resolved.emplace_back(k + " of controller " + c.name, v);
+    resolved.emplace_back("the resolved held-out sweep (test.sweep, test.seed, test.draws)",
+                          digest(spec.test_sweep.dump() + " " + std::to_string(spec.test_seed) + " " +
+                                 std::to_string(spec.test_draws)));
+    check_same_setup(*this, opt.threads, {file}, resolved);
     std::optional<usv::OutputLock> lock;  // under usvbench-mpi only the writer rank holds the folder
     if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out, usv::ResultKind::compare);
     const auto r = usv::compare(std::move(spec), opt);

@@ -24,7 +24,7 @@ using namespace usv::cli;
 int USVBENCH_CLI_MAIN(int argc, char** argv) {
   CLI::App app{"usvbench: trajectory-tracking control of underactuated surface vessels"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "usvbench 0.1.0");
+  app.set_version_flag("--version", kVersion);
   std::string progress_opt = "auto";
 
   // In the order of `usvbench --help`.

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace usv {
@@ -33,6 +34,16 @@ class TaskDistributor {
   virtual void set_threads(int threads) = 0;
   // Waits until every process arrived here (the writer prepared the folder).
   virtual void barrier() {}
+
+  // A process's resolved set-up as (item, value) pairs in a fixed order: the
+  // command, the digests of its inputs, its options, the version. Called by
+  // every process once its inputs are loaded and checked, before anything is
+  // written. One process: nothing to compare. MPI: every rank's items reach
+  // every rank, and a rank whose items differ from rank 0's, or that could not
+  // start, is an InputError on every rank naming that rank and the first
+  // differing item, so that every rank leaves the same way and none waits.
+  using SetupItems = std::vector<std::pair<std::string, std::string>>;
+  virtual void check_same_setup(const SetupItems& items) { (void)items; }
 };
 
 // OpenMP threads of this process (threads = 0: the OpenMP default).

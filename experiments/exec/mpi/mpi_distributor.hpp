@@ -12,6 +12,10 @@
 // gives every rank every payload in index order.
 #pragma once
 
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "experiments/exec/task_distributor.hpp"
 
 namespace usv {
@@ -29,6 +33,14 @@ class MpiDistributor final : public TaskDistributor {
   int processes() const override { return size_; }
   void set_threads(int threads) override { local_.set_threads(threads); }
   void barrier() override;
+  void check_same_setup(const SetupItems& items) override;
+  // For a rank that left the command before check_same_setup (a bad option, an
+  // unreadable file): takes part in the same collective with its exit code and
+  // message, so that the other ranks refuse to start instead of waiting.
+  void report_start_failure(int exit_code, const std::string& message);
+  bool setup_checked() const { return setup_checked_; }
+  // Called on this rank once the set-up check passed (mpi_main: a worker's stderr to /dev/null).
+  void on_setup_checked(std::function<void()> f) { after_check_ = std::move(f); }
   int rank() const { return rank_; }
 
   // Per rank, from the last run() with more than one rank (on rank 0 only):
@@ -41,6 +53,8 @@ class MpiDistributor final : public TaskDistributor {
   int rank_ = 0, size_ = 1;
   LocalDistributor local_;
   double idle_seconds_ = 0;
+  bool setup_checked_ = false;
+  std::function<void()> after_check_;
   std::vector<double> idle_fractions_;
 };
 

@@ -1,25 +1,50 @@
 // main() of usvbench-mpi: the usvbench command line (cli/*.cpp, cli/main.cpp compiled
 // with its entry point renamed run_cli) inside an MPI job.
-//  * montecarlo and tune spread their tasks over the ranks (MpiDistributor);
-//    rank 0 alone writes files and prints; the other ranks' stdout and stderr
-//    are discarded (their errors reach rank 0, which ends the job with them).
+//  * montecarlo, tune and compare spread their tasks over the ranks
+//    (MpiDistributor); rank 0 alone writes files and prints. Before anything
+//    is written every rank checks that every rank has the same set-up
+//    (TaskDistributor::check_same_setup); a rank that left the command before
+//    that check takes part in it here with its exit code and message, so the
+//    others refuse too instead of waiting. Until the check a worker's stderr
+//    goes to an anonymous file (that message); after it, stdout and stderr of
+//    the workers are discarded (their errors reach rank 0 through MPI).
 //  * every other subcommand (simulate, reproduce, merge, replay, ...) runs on
 //    rank 0 only.
-//  * a rank whose command fails ends the whole job with its exit code
-//    (MPI_Abort), so no rank waits forever for one that has stopped.
+//  * at the end every rank meets the others (MPI_Ibarrier) and exits with its
+//    own code. A worker that returned 4 (stopped by --stop-after) or 128 + a
+//    signal, which rank 0 returns too once it has written its files, waits for
+//    rank 0 up to kWorkerWait; with another non-zero code (its own failure,
+//    while rank 0 may wait for it inside a collective) up to kFailWait. Rank 0
+//    with a non-zero code has written what it writes and waits kFailWait.
+//    Whoever is not met in time ends the job with MPI_Abort.
 #include <mpi.h>
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #include "experiments/exec/mpi/mpi_distributor.hpp"
 
 int run_cli(int argc, char** argv);
 
 namespace {
+
+constexpr double kWorkerWait = 3600;  // s a stopped worker waits for rank 0 to finish writing
+constexpr double kFailWait = 10;      // s a failed rank waits for the others before ending the job
+constexpr int kExitIncomplete = 4;    // cli/commands.hpp
+
+// How long this rank waits for the others at the end (< 0: as long as it takes).
+double final_wait(int rank, int rc) {
+  if (rc == 0) return -1;
+  if (rank != 0 && (rc == kExitIncomplete || rc >= 128)) return kWorkerWait;
+  return kFailWait;
+}
+
 bool distributed_command(int argc, char** argv) {
   if (argc < 2) return false;
   const std::string cmd = argv[1];
@@ -29,6 +54,45 @@ bool distributed_command(int argc, char** argv) {
       return false;
   return true;
 }
+
+// The first line of `fd`'s file that starts with "usvbench" (the message of
+// cli/main.cpp), without "usvbench: " or "usvbench: error: ", at most 1000 bytes.
+std::string first_message(int fd) {
+  std::string text, chunk(4096, '\0');
+  if (::lseek(fd, 0, SEEK_SET) < 0) return "";
+  for (ssize_t n; text.size() < (1u << 20) && (n = ::read(fd, chunk.data(), chunk.size())) > 0;)
+    text.append(chunk.data(), static_cast<std::size_t>(n));
+  for (std::size_t pos = 0; pos < text.size();) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    if (line.rfind("usvbench", 0) != 0) continue;
+    for (const char* p : {"usvbench: error: ", "usvbench: "})
+      if (line.rfind(p, 0) == 0) {
+        line = line.substr(std::strlen(p));
+        break;
+      }
+    return line.substr(0, 1000);
+  }
+  return "";
+}
+
+// Waits at most `seconds` (forever when < 0) for every rank at the final barrier.
+bool meet(double seconds) {
+  MPI_Request req;
+  MPI_Ibarrier(MPI_COMM_WORLD, &req);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    int done = 0;
+    MPI_Test(&req, &done, MPI_STATUS_IGNORE);
+    if (done) return true;
+    if (seconds >= 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds)
+      return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -42,15 +106,30 @@ int main(int argc, char** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const bool distributed = distributed_command(argc, argv);
   int rc = 0;
+  int early_stderr = -1;  // a worker's stderr until the set-up check
   if (rank != 0) {
     usv::set_mpi_diagnostic_fd(::dup(2));
-    if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) rc = 1;
+    FILE* capture = std::tmpfile();
+    if (!std::freopen("/dev/null", "w", stdout) || !capture || ::dup2(::fileno(capture), 2) < 0) rc = 1;
+    if (capture) early_stderr = ::fileno(capture);
   }
-  if (distributed || rank == 0) {
+  if (rc == 0 && (distributed || rank == 0)) {
     usv::MpiDistributor d;
     usv::install_task_distributor(&d);
+    if (rank != 0)
+      d.on_setup_checked([] {
+        const int null = ::open("/dev/null", O_WRONLY);
+        if (null >= 0 && null != 2) {
+          ::dup2(null, 2);
+          ::close(null);
+        }
+      });
     rc = run_cli(argc, argv);
     usv::install_task_distributor(nullptr);
+    if (distributed && !d.setup_checked()) {
+      std::fflush(stderr);
+      d.report_start_failure(rc, early_stderr >= 0 ? first_message(early_stderr) : "");
+    }
     if (rank == 0 && distributed && d.processes() > 1 && !d.idle_fractions().empty()) {
       std::string f;
       for (double x : d.idle_fractions()) f += " " + std::to_string(x).substr(0, 5);
@@ -58,10 +137,12 @@ int main(int argc, char** argv) {
                    f.c_str());
     }
   }
-  if (rc != 0) {
-    std::fflush(nullptr);
+  std::fflush(nullptr);
+  if (!distributed) {  // the workers did nothing; rank 0's code is the job's
+    if (rc != 0) MPI_Abort(MPI_COMM_WORLD, rc);
+  } else if (!meet(final_wait(rank, rc))) {
     MPI_Abort(MPI_COMM_WORLD, rc);
   }
   MPI_Finalize();
-  return 0;
+  return rc;
 }
