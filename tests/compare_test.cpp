@@ -177,6 +177,11 @@ TEST_F(CompareTest, BadCompareFilesExit2NamingTheKeyAndWriteNothing) {
       {[](json& j) { j["claims"]["t_final"] = -1; }, {"claims.t_final"}},
       {[](json& j) { j["claims"]["horizon"] = 3; }, {"claims.horizon", "unknown key"}},
       {[](json& j) { j["set"]["vessel.m99"] = 3; }, {"m99"}},
+      // The names of what compare writes itself (DIR/heldout/, DIR/figures/) are not controller folders.
+      {[](json& j) { j["controllers"][1]["name"] = "heldout"; }, {"controllers.1.name", "reserved"}},
+      {[](json& j) { j["controllers"][0]["name"] = "figures"; }, {"controllers.0.name", "reserved"}},
+      {[](json& j) { j["controllers"][0]["name"] = std::string(300, 'a'); },
+       {"controllers.0.name", "at most 64 characters (got 300"}},
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {
     json j = tiny();

@@ -222,6 +222,21 @@ TEST(TuneScore, PenaltiesAreAsDocumented) {
 }
 
 // Every bad tune file: exit 2, the key named, nothing written.
+// One draw, a term of weight 2000 normalised at the start: the start scores min(2000, P = 1000) = P.
+TEST_F(TuneTest, AStartAtTheCapIsWarnedAbout) {
+  json j = straight(2, 3);
+  j["objective"]["terms"] = {{{"metric", metric_name(Metric::itae)}, {"weight", 2000.0}}};
+  const Cli r = run({"tune", file(j), "--out", (root_ / "cap").string(), "--threads", "1", "--no-figures"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("tune: warning: the start scores 1000 >= objective.divergence_penalty 1000 (0 of 1 training"),
+            std::string::npos)
+      << r.err;
+  j["objective"]["terms"][0]["weight"] = 1.0;  // the start scores 1: no warning
+  const Cli ok = run({"tune", file(j), "--out", (root_ / "ok").string(), "--threads", "1", "--no-figures"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.err.find("warning"), std::string::npos) << ok.err;
+}
+
 TEST_F(TuneTest, BadTuneFilesExit2NamingTheKeyAndWriteNothing) {
   struct Bad {
     std::function<void(json&)> edit;
@@ -255,6 +270,25 @@ TEST_F(TuneTest, BadTuneFilesExit2NamingTheKeyAndWriteNothing) {
       {[](json& j) { j["parameters"].push_back({{"keys", {"controller.p1", "controller.q1"}}, {"choice", {{3, 5}}}}); },
        {"parameters.2.choice.0", "controller.p1"}},
       {[](json& j) { j["objective"]["terms"] = json::array(); }, {"objective.terms"}},
+      // Objectives that score every point at the cap P.
+      {[](json& j) { j["objective"]["terms"][0]["weight"] = 1e308; }, {"objective.terms.0.weight", "too large", "the cap"}},
+      {[](json& j) { j["objective"]["terms"][0]["scale"] = 1e-320; }, {"objective.terms.0.scale", "2.2250738585072014e-308"}},
+      {[](json& j) { j["objective"]["constraints"] = {{{"metric", "peak_tau_u"}, {"max", 0}}}; },
+       {"objective.constraints.0.max", "must be > 0", "never negative"}},
+      {[](json& j) { j["objective"]["constraints"] = {{{"metric", "peak_tau_u"}, {"max", -1}}}; },
+       {"objective.constraints.0.max", "must be > 0"}},
+      // Valid at the bounds and the middle, invalid inside: an integer key tuned continuously, a t_final
+      // range off the dt grid, two discrete groups valid alone (p1 = 9 in the base) but not together.
+      {[](json& j) { j["parameters"].push_back({{"key", "controller.p1"}, {"low", 5}, {"high", 9}}); },
+       {"parameters.2 (controller.p1 = 5.49", "inside the range", "{keys, choice}"}},
+      {[](json& j) { j["parameters"].push_back({{"key", "simulation.t_final"}, {"low", 10}, {"high", 20}}); },
+       {"parameters.2 (simulation.t_final = 11.2", "whole multiple of dt"}},
+      {[](json& j) {
+         j["set"]["controller.p1"] = 9;
+         j["parameters"].push_back({{"keys", {"controller.p1"}}, {"choice", {{5}, {9}}}});
+         j["parameters"].push_back({{"keys", {"controller.q1"}}, {"choice", {{3}, {7}}}});
+       },
+       {"parameters (the combination controller.p1 = 5, controller.q1 = 7", "must be greater than q1"}},
       {[](json& j) { j["train"] = {{"scenarios", {{{"set", {{"initial.eta.7", 1}}}}}}}; }, {"train.scenarios.0.set", "initial.eta.7"}},
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {

@@ -38,6 +38,24 @@ void check_tuned_key(const json& key, const std::string& path, const char* field
     fail_key(path, field, "\"" + k + "\" belongs to the virtual law every controller shares (k1, k2, D): not tuned");
 }
 
+// The folders DIR/<name> of the controllers' tunes sit beside what compare itself
+// writes: those names are refused (DIR/heldout/ holds the held-out sweep,
+// DIR/figures/ the comparison's figures).
+const char* const kReservedNames[] = {"heldout", "figures"};
+constexpr std::size_t kMaxName = 64;
+
+void check_name(const std::string& name, const std::string& path) {
+  if (name.size() > kMaxName)
+    fail_key(path, "name", "must be at most " + std::to_string(kMaxName) + " characters (got " +
+                               std::to_string(name.size()) + ": \"" + name.substr(0, 40) + "...\")");
+  if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+                          std::string::npos)
+    fail_key(path, "name", "\"" + name + "\": letters, digits and _ only");
+  for (const char* r : kReservedNames)
+    if (name == r)
+      fail_key(path, "name", "\"" + name + "\" is reserved: compare writes DIR/" + name + "/ itself (reserved: heldout, figures)");
+}
+
 // Rethrows a tune-file error with the compare file's key path.
 [[noreturn]] void rethrow_for(const InputError& e, std::size_t i, const std::string& name) {
   const std::string m = e.what();
@@ -109,12 +127,11 @@ CompareSpec compare_from_json(const json& j, const std::string& base_dir, std::o
     ParamReader tr(*test, "test");
     const json& sw = (*test)["sweep"];
     tr.accept("sweep");
-    const double sd = tune_detail::read_number(tr, "seed", false, 1);
+    const std::uint64_t sd = tune_detail::read_seed(tr, "seed", 1);
     const double n = tune_detail::read_number(tr, "draws", true, 8);
     tr.finish();
-    if (!(sd >= 0) || std::floor(sd) != sd || sd > 9e15) fail_key("test", "seed", "must be a non-negative integer");
     if (!(n >= 1) || std::floor(n) != n || n > 1e6) fail_key("test", "draws", "must be a positive integer");
-    s.test_seed = static_cast<std::uint64_t>(sd);
+    s.test_seed = sd;
     s.test_draws = static_cast<long>(n);
     try {
       const Sweep loaded = sw.is_string() ? load_sweep((fs::path(sw.get<std::string>()).is_relative()
@@ -154,9 +171,7 @@ CompareSpec compare_from_json(const json& j, const std::string& base_dir, std::o
     if (c.type.empty()) fail_key(path, "type", "is required (a controller type: binn_ntsm, ntsm, smc, nftsm)");
     c.name = c.type;
     cr("name", c.name);
-    if (c.name.empty() || c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
-                              std::string::npos)
-      fail_key(path, "name", "\"" + c.name + "\": letters, digits and _ only");
+    check_name(c.name, path);
     if (!names.insert(c.name).second) fail_key(path, "name", "duplicate controller name \"" + c.name + "\"");
     c.fixed = json::object();
     if (const json* f = cr.find("controller")) {

@@ -1,9 +1,11 @@
 // Loading a tune file (docs/tuning.md "The tune file"): the base scenario and
 // its overrides, the tuned parameters, and the resolved setup that fingerprints
 // the journal; the other sections are read in spec_sections.cpp.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
+#include <unordered_map>
 
 #include "experiments/sim/scenario.hpp"
 #include "experiments/tune/spec_read.hpp"
@@ -33,6 +35,103 @@ json candidate_scenario(const TuneSpec& s, const json& draw, const std::vector<d
     }
   return c;
 }
+
+namespace {
+
+// Unit coordinates of no special value (not a simple fraction of the range).
+constexpr double kAwkward[] = {0.1234567891, 0.7654321987};
+
+// Every combination of the discrete choices (one when there are none), with the continuous parameters at
+// their start, their lows, their highs and (one at a time) at the awkward
+// points, must give a valid scenario: rules between keys (p1 > q1 across two
+// groups, ...) hold over the whole space before the first evaluation.
+void check_space(const TuneSpec& s) {
+  std::size_t combos = 1;
+  for (const auto& d : s.discrete) combos = std::min<std::size_t>(combos * d.choices.size(), 1000000);
+  const std::size_t np = s.params.size();
+  std::vector<std::vector<double>> points;
+  std::vector<double> x(np);
+  for (double u : {-1.0, 0.0, 1.0}) {  // -1: every parameter at its start
+    for (std::size_t i = 0; i < np; ++i) x[i] = u < 0 ? s.params[i].start : from_unit(s.params[i], u);
+    points.push_back(x);
+  }
+  for (std::size_t i = 0; i < np; ++i)
+    for (double u : kAwkward) {
+      for (std::size_t k = 0; k < np; ++k) x[k] = s.params[k].start;
+      x[i] = from_unit(s.params[i], u);
+      points.push_back(x);
+    }
+  if (combos * points.size() > 20000) points.resize(1);  // many combinations: each at the start point
+  if (combos > 20000) return;
+  for (std::size_t c = 0; c < combos; ++c) {
+    std::vector<double> full;
+    std::string shown;
+    std::size_t rest = c;
+    std::vector<double> chosen;
+    for (const auto& d : s.discrete) {
+      const json& t = d.choices[rest % d.choices.size()];
+      rest /= d.choices.size();
+      for (std::size_t k = 0; k < d.keys.size(); ++k) {
+        chosen.push_back(t[k].get<double>());
+        shown += (shown.empty() ? "" : ", ") + d.keys[k] + " = " + format_number(chosen.back());
+      }
+    }
+    for (const auto& pt : points) {
+      full = pt;
+      full.insert(full.end(), chosen.begin(), chosen.end());
+      std::string at = shown;
+      for (std::size_t i = 0; i < np; ++i) at += (at.empty() ? "" : ", ") + s.params[i].key + " = " + format_number(pt[i]);
+      check_builds(candidate_scenario(s, s.base, full), "parameters (the combination " + at + ")");
+    }
+  }
+}
+
+// Refuses a test set that shares a draw with the training set. A draw is the
+// resolved scenario it runs (base, every drawn value, simulation.seed = the run
+// seed): so the same sweep spelled as another path, an inline copy or a copied
+// file, with the same seed, is caught, and so is any partial overlap. Different
+// seeds give different run seeds (run_seed is a hash of seed and index).
+// A hash consistent with json's ==, which compares numbers by value (5 == 5.0).
+std::size_t value_hash(const json& j) {
+  std::size_t h = j.is_number() ? 7 : static_cast<std::size_t>(j.type()) + 11;  // every number one kind
+  auto mix = [&h](std::size_t v) { h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2); };
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      mix(std::hash<std::string>()(it.key()));
+      mix(value_hash(it.value()));
+    }
+  } else if (j.is_array()) {
+    for (const auto& e : j) mix(value_hash(e));
+  } else if (j.is_number()) {
+    mix(std::hash<double>()(j.get<double>()));
+  } else if (j.is_string()) {
+    mix(std::hash<std::string>()(j.get<std::string>()));
+  } else if (j.is_boolean()) {
+    mix(j.get<bool>() ? 1 : 2);
+  }
+  return h;
+}
+
+void check_disjoint(const std::vector<TuneDraw>& train, const std::vector<TuneDraw>& test, bool test_is_sweep,
+                    std::uint64_t test_seed) {
+  std::unordered_multimap<std::size_t, std::size_t> by_hash;
+  for (std::size_t i = 0; i < train.size(); ++i) by_hash.emplace(value_hash(train[i].scenario), i);
+  for (std::size_t k = 0; k < test.size(); ++k) {
+    const auto range = by_hash.equal_range(value_hash(test[k].scenario));
+    for (auto it = range.first; it != range.second; ++it) {
+      if (train[it->second].scenario != test[k].scenario) continue;
+      const std::string same = "test " + test[k].label + " is training " + train[it->second].label;
+      if (test_is_sweep)
+        fail_key("test", "seed",
+                 std::to_string(test_seed) + " with these sweep variables gives the training draws (" + same +
+                     "): the held-out objective would repeat the training one; give another test.seed or sweep");
+      fail_key("test.scenarios." + std::to_string(k), "set",
+               "gives the scenario of the training set (" + same + "): the held-out objective would repeat it");
+    }
+  }
+}
+
+}  // namespace
 
 TuneSpec tune_from_json(const json& j, const std::string& base_dir, const std::vector<std::string>& sets) {
   if (!j.is_object()) throw InputError("tune: must be a JSON object");
@@ -130,14 +229,21 @@ TuneSpec tune_from_json(const json& j, const std::string& base_dir, const std::v
                std::string(has_start ? "" : "(default: the base scenario's value) ") + format_number(p.start) +
                    " is outside [" + format_number(p.low) + ", " + format_number(p.high) + "]");
     pr.finish();
-    // The bounds and the middle of the box must give valid scenarios (catches integer or positive keys).
-    for (double v : {p.low, p.high, from_unit(p, 0.5)}) {
+    // The bounds, the middle and two points of no special value inside the box
+    // must give valid scenarios: an integer key (p1) or a rule such as "t_final
+    // a whole multiple of dt" fails inside a range whose bounds are valid.
+    for (double u : {0.0, 1.0, 0.5, kAwkward[0], kAwkward[1]}) {
       json cand = s.base;
+      const double v = from_unit(p, u);
       json_set(cand, p.key, v, path);
-      check_builds(cand, path + " (" + p.key + " = " + format_number(v) + ")");
+      check_builds(cand, path + " (" + p.key + " = " + format_number(v) + ")" +
+                             (u > 0 && u < 1 ? " inside the range; a key with only some valid values is tuned with "
+                                               "{keys, choice}"
+                                             : ""));
     }
     s.params.push_back(p);
   }
+  check_space(s);
 
   read_objective(rd, s);
 
@@ -148,8 +254,7 @@ TuneSpec tune_from_json(const json& j, const std::string& base_dir, const std::v
   s.train = read_draws(train, "train", s, base_dir, &train_sweep, &train_seed);
   if (s.train.empty()) s.train.push_back({"base", s.base});
   s.test = read_draws(rd.find("test"), "test", s, base_dir, &test_sweep, &test_seed);
-  if (!train_sweep.empty() && train_sweep == test_sweep && train_seed == test_seed)
-    fail_key("test", "seed", "must differ from train.seed: the test draws would be the training draws");
+  check_disjoint(s.train, s.test, !test_sweep.empty(), test_seed);
 
   read_optimizer(rd, s);
   rd.finish();

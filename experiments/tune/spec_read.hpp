@@ -18,6 +18,8 @@ using usv::load_maybe_path;  // core/json_file.hpp
 void check_builds(const json& scenario, const std::string& what);
 // A finite number at `key` (its default when absent and not required).
 double read_number(ParamReader& r, const char* key, bool required, double def);
+// A seed: 0 .. 2^64 - 1 (an integer, a string of digits, or a whole float below 2^53); `def` when absent.
+std::uint64_t read_seed(ParamReader& r, const char* key, std::uint64_t def);
 // The numeric base value at a dotted key, or an InputError naming `path.field`.
 double base_number(const json& base, const std::string& key, const std::string& path, const char* field);
 // A deterministic metric of analysis/metric_schema.hpp named at "metric".

@@ -3,6 +3,7 @@
 // optimiser settings; every error names its key.
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include "experiments/sim/scenario.hpp"
@@ -33,6 +34,20 @@ double read_number(ParamReader& r, const char* key, bool required, double def) {
   const double d = v->get<double>();
   require_finite(r.path(), key, d);
   return d;
+}
+
+// A seed at `key`: 0 .. 2^64 - 1 as an integer or a string of digits (as --seed), or a whole float below 2^53.
+std::uint64_t read_seed(ParamReader& r, const char* key, std::uint64_t def) {
+  const json* v = r.find(key);
+  if (!v) return def;
+  const std::string what = join_path(r.path(), key);
+  if (v->is_number_float()) {
+    const double d = v->get<double>();
+    if (!(d >= 0 && d <= 9007199254740992.0 && std::floor(d) == d))
+      throw InputError(what + ": must be an integer in [0, 18446744073709551615] (got " + format_number(d) + ")");
+    return static_cast<std::uint64_t>(d);
+  }
+  return seed_from_json(*v, what);
 }
 
 // The numeric base value at a dotted key, or an InputError naming `path.field`.
@@ -88,10 +103,8 @@ std::vector<TuneDraw> read_draws(const json* j, const std::string& path, const T
       draws.push_back(std::move(d));
     }
   } else if (sweep) {
-    double seed = 1, n = 8;
-    seed = read_number(r, "seed", false, seed);
-    n = read_number(r, "draws", true, n);
-    if (!(seed >= 0) || std::floor(seed) != seed || seed > 9e15) fail_key(path, "seed", "must be a non-negative integer");
+    const std::uint64_t seed = read_seed(r, "seed", 1);
+    double n = read_number(r, "draws", true, 8);
     if (!(n >= 1) || std::floor(n) != n || n > 1e6) fail_key(path, "draws", "must be a positive integer");
     Sweep sw;
     try {
@@ -104,9 +117,9 @@ std::vector<TuneDraw> read_draws(const json* j, const std::string& path, const T
       throw InputError(path + ".sweep: " + e.what());
     }
     *sweep_id = sweep->dump();
-    *sweep_seed = static_cast<std::uint64_t>(seed);
+    *sweep_seed = seed;
     sw.base = s.base;  // the sweep's variables over the tune's base and controller
-    sw.seed = static_cast<std::uint64_t>(seed);
+    sw.seed = seed;
     for (long i = 0; i < static_cast<long>(n); ++i) {
       TuneDraw d;
       RunDraw rd;
@@ -151,6 +164,11 @@ void read_objective(ParamReader& rd, TuneSpec& s) {
       if (!sc->is_number()) fail_key(path, "scale", "must be a number or null");
       t.scale = sc->get<double>();
       require_positive(path, "scale", *t.scale);
+      // A subnormal scale (or a weight / scale that overflows) scores every draw infinite, i.e. at the cap.
+      if (*t.scale < std::numeric_limits<double>::min() || !std::isfinite(t.weight / *t.scale))
+        fail_key(path, "scale", "must be at least 2.2250738585072014e-308 and keep weight / scale finite (got scale " +
+                                    format_number(*t.scale) + ", weight " + format_number(t.weight) +
+                                    "): every draw would score the cap");
     }
     tr.finish();
     s.terms.push_back(t);
@@ -164,6 +182,11 @@ void read_objective(ParamReader& rd, TuneSpec& s) {
       MetricConstraint c;
       c.metric = read_metric(cr);
       c.max = read_number(cr, "max", true, 0);
+      // Every metric of analysis/metric_schema.hpp is >= 0: max <= 0 would be violated by every draw with a
+      // non-zero value, with a penalty in the metric's own units (the violation is relative to |max|).
+      if (!(c.max > 0))
+        fail_key(path, "max", "must be > 0 (got " + format_number(c.max) + "): " + metric_name(c.metric) +
+                                  " is never negative, so every draw would violate it");
       c.weight = read_number(cr, "weight", false, c.weight);
       require_nonnegative(path, "weight", c.weight);
       cr.finish();
@@ -175,6 +198,17 @@ void read_objective(ParamReader& rd, TuneSpec& s) {
   s.censored_score = read_number(orr, "censored_score", false, s.censored_score);
   require_nonnegative("objective", "censored_score", s.censored_score);
   orr.finish();
+  // A finished draw scores min(its terms and penalties, P). A term of weight w is w on average at the start
+  // (normalised there); a weight so large that w * censored_score overflows scores every point at the cap.
+  for (std::size_t i = 0; i < s.terms.size(); ++i)
+    if (!std::isfinite(s.terms[i].weight * std::max(1.0, s.censored_score)))
+      fail_key("objective.terms." + std::to_string(i), "weight",
+               "is too large (" + format_number(s.terms[i].weight) + "): weight * max(1, censored_score) overflows, "
+               "so every draw would score the cap objective.divergence_penalty = " + format_number(s.divergence_penalty));
+  for (std::size_t i = 0; i < s.constraints.size(); ++i)
+    if (!std::isfinite(s.constraints[i].weight * std::max(1.0, s.censored_score)))
+      fail_key("objective.constraints." + std::to_string(i), "weight",
+               "is too large (" + format_number(s.constraints[i].weight) + "): weight * max(1, censored_score) overflows");
 }
 
 void read_optimizer(ParamReader& rd, TuneSpec& s) {
@@ -213,9 +247,7 @@ void read_optimizer(ParamReader& rd, TuneSpec& s) {
     if (!(o.initial_step > 0 && o.initial_step <= 1)) fail_key("optimizer", "initial_step", "must be in (0, 1]");
     orr2("population", o.population);
     require_nonnegative("optimizer", "population", o.population);
-    const double seed = read_number(orr2, "seed", false, static_cast<double>(o.seed));
-    if (!(seed >= 0) || std::floor(seed) != seed || seed > 9e15) fail_key("optimizer", "seed", "must be a non-negative integer");
-    o.seed = static_cast<std::uint64_t>(seed);
+    o.seed = read_seed(orr2, "seed", o.seed);
     orr2.finish();
   }
   // NLopt's population-based algorithms need more points than dimensions (CRS2

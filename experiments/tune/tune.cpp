@@ -158,6 +158,13 @@ TuneResult tune(const TuneSpec& s, const TuneOptions& opt) {
   for (const auto& d : s.discrete)
     for (const auto& k : d.keys) run.start.push_back(json_at(s.base, k)->get<double>());
   evaluate(run.start, "start");
+  // A finished draw scores at most P: a start at or above P has every draw at that cap (or diverged).
+  if (writer && rows.back().score.objective >= s.divergence_penalty)
+    std::fprintf(stderr,
+                 "tune: warning: the start scores %.6g >= objective.divergence_penalty %.6g (%d of %zu training draws "
+                 "diverged, the others at the cap): the objective may not tell candidates apart; lower the weights, "
+                 "raise the scales or loosen the constraints\n",
+                 rows.back().score.objective, s.divergence_penalty, rows.back().score.diverged, s.train.size());
 
   // Outer loop over every combination of the discrete choices; the budget is split evenly.
   const std::vector<std::vector<double>> combos = discrete_combinations(s);
