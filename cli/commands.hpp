@@ -41,6 +41,11 @@ CLI::Validator integer_in(long lo, long hi);
 CLI::Validator seed_value();     // 0 .. 2^64 - 1, the parser of sweep and tune files
 CLI::Validator positive_real();  // a finite number > 0
 
+// `s` with every run of more than 200 characters without a space shortened to its
+// first 200 and "...(N bytes)": main() prints every error message through it, so
+// that a 100 KB --set value or key is not echoed whole (cli/options.cpp).
+std::string capped(const std::string& s);
+
 // One subcommand: its CLI11 node and the values its options are bound to.
 class Command {
  public:

@@ -14,6 +14,7 @@
 #include "experiments/io/progress.hpp"
 #include "experiments/reproduce/reproduce.hpp"
 #include "experiments/run/run.hpp"
+#include "experiments/sim/scenario.hpp"
 #include "integrators/integrator.hpp"
 #include "observers/observer.hpp"
 #include "references/reference.hpp"
@@ -99,7 +100,16 @@ class ReproduceCommand : public Command {
   std::string threads;
 
   int run() override {
-    if (t_final > 0) opt.t_final = t_final;
+    if (given("--t-final")) {
+      opt.t_final = t_final;
+      // The horizon must suit every run (dt, output_interval, control_period): name --t-final, not their keys.
+      for (const auto& r : usv::reproduction_plan(opt)) try {
+          usv::build_scenario(r.spec);
+        } catch (const usv::InputError& e) {
+          throw usv::InputError("--t-final: " + usv::format_number(t_final) + " s does not suit the run " + r.scenario +
+                                "/" + r.config + " (" + e.what() + ")");
+        }
+    }
     if (given("--threads")) opt.threads = static_cast<int>(usv::parse_long(threads, 0, 1024, "--threads"));
     opt.figures = !no_figures;
     opt.robustness = !no_robustness;

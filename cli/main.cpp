@@ -44,7 +44,7 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::fprintf(stderr, "usvbench: error: %s\nRun with --help for more information.\n", e.what());
+    std::fprintf(stderr, "usvbench: error: %s\nRun with --help for more information.\n", capped(e.what()).c_str());
     return kExitBadInput;
   }
 
@@ -60,7 +60,7 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
     std::fprintf(stderr, "usvbench: error: %s\n", e.what());
     return kExitBusy;
   } catch (const usv::InputError& e) {
-    std::fprintf(stderr, "usvbench: error: %s\n", e.what());
+    std::fprintf(stderr, "usvbench: error: %s\n", capped(e.what()).c_str());
     return kExitBadInput;
   } catch (const usv::IoError& e) {
     std::fprintf(stderr, "usvbench: I/O error: %s\n", usv::printable(e.what()).c_str());

@@ -1,4 +1,5 @@
-// The numeric option checks of cli/commands.hpp.
+// The numeric option checks of cli/commands.hpp, and capped().
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -26,6 +27,25 @@ CLI::Validator from_parser(std::function<void(const std::string&)> parse, std::s
 }
 
 }  // namespace
+
+std::string capped(const std::string& s) {
+  constexpr std::size_t kMax = 200;
+  std::string out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const std::size_t end = std::min(s.find(' ', i), s.size());
+    if (end - i > kMax) {
+      std::size_t k = kMax;  // not inside a UTF-8 sequence
+      while (k > 0 && (static_cast<unsigned char>(s[i + k]) & 0xC0) == 0x80) --k;
+      out.append(s, i, k).append("...(" + std::to_string(end - i) + " bytes)");
+    } else {
+      out.append(s, i, end - i);
+    }
+    if (end < s.size()) out += ' ';
+    i = end + 1;
+  }
+  return out;
+}
 
 CLI::Validator integer_in(long lo, long hi) {
   return from_parser([lo, hi](const std::string& t) { parse_long(t, lo, hi, "value"); },

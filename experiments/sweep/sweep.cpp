@@ -65,8 +65,11 @@ RandomVariable parse_variable(const json& v, const std::string& path) {
       if (!(w >= 0) || !std::isfinite(w)) fail_key(path, "weights", "entries must be finite and >= 0");
       total += w;
     }
-    if (!r.weights.empty() && !(total > 0 && std::isfinite(total)))
-      fail_key(path, "weights", "must have a positive, finite sum (all weights are 0)");
+    if (!r.weights.empty() && !(total > 0))
+      fail_key(path, "weights", "must have a positive sum (all weights are 0)");
+    if (!std::isfinite(total))
+      fail_key(path, "weights", "must have a finite sum (the sum " + format_number(r.weights[0]) +
+                                    " + ... overflows); scale them down: only their ratios matter");
     if (r.relative) fail_key(path, "relative", "does not apply to choice");
   }
   if (const json* c = rd.find("only_if")) {
