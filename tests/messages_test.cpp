@@ -1,8 +1,9 @@
 // Error messages that name the right key and do not echo megabytes: reproduce
 // --t-final that breaks the runs' dt rules names --t-final; choice weights
 // whose sum overflows are not "all 0"; optimizer.seed takes 0 .. 2^64 - 1
-// like --seed; a 100 KB --set value is echoed as its first 200 bytes (a
-// space-free run of the message over 200 bytes is shortened: cli/options.cpp).
+// like --seed; a tune whose start scores the cap is warned about; a 100 KB
+// --set value is echoed as its first 200 bytes (a space-free run of the
+// message over 200 bytes is shortened: cli/options.cpp).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -54,7 +55,7 @@ TEST_F(MessagesTest, OptimizerSeedTakesTheRangeOfSeed) {
   EXPECT_EQ(tune_from_json(j, "").optimizer.seed, 9007199254740993ULL);
   j["optimizer"]["seed"] = 3.0;
   EXPECT_EQ(tune_from_json(j, "").optimizer.seed, 3u);
-  for (const json bad : {json("18446744073709551616"), json(-1), json(2.5)}) {
+  for (const json& bad : {json("18446744073709551616"), json(-1), json(2.5)}) {
     j["optimizer"]["seed"] = bad;
     try {
       tune_from_json(j, "");
@@ -64,6 +65,27 @@ TEST_F(MessagesTest, OptimizerSeedTakesTheRangeOfSeed) {
           << e.what();
     }
   }
+}
+
+// One draw (the base), one term of weight 2000 normalised at the start: the start scores min(2000, P = 1000) = P.
+TEST_F(MessagesTest, ATuneWhoseStartScoresTheCapIsWarnedAbout) {
+  json j = {{"base", test::source_path("scenarios/paper_straight.json")},
+            {"set", {{"simulation.t_final", 3}}},
+            {"parameters", {{{"key", "controller.lambda1"}, {"low", 1e2}, {"high", 1e8}, {"scale", "log"}}}},
+            {"objective", {{"terms", {{{"metric", metric_name(Metric::itae)}, {"weight", 2000.0}}}}}},
+            {"optimizer", {{"budget", 2}}}};
+  const fs::path f = root_ / "tune.json";
+  std::ofstream(f) << j.dump();
+  const auto r = run_cli({"tune", f.string(), "--out", (root_ / "cap").string(), "--threads", "1", "--no-figures"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("tune: warning: the start scores 1000 >= objective.divergence_penalty 1000 (0 of 1 training"),
+            std::string::npos)
+      << r.err;
+  j["objective"]["terms"][0]["weight"] = 1.0;  // the start scores 1: no warning
+  std::ofstream(f, std::ios::trunc) << j.dump();
+  const auto ok = run_cli({"tune", f.string(), "--out", (root_ / "ok").string(), "--threads", "1", "--no-figures"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.err.find("warning"), std::string::npos) << ok.err;
 }
 
 TEST_F(MessagesTest, HugeSetValuesAreEchoedAsTheirFirst200Bytes) {

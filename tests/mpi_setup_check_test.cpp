@@ -42,6 +42,15 @@ class MpiSetupTest : public test::TempDirTest {
                     {"train", {{"sweep", "sweep.json"}, {"seed", 1}, {"draws", 2}}},
                     {"optimizer", {{"budget", 6}, {"seed", 3}}}};
     for (const char* d : {"a", "b"}) std::ofstream(root_ / d / "tune.json") << t.dump(2);
+    const json c = {{"base", test::source_path("scenarios/paper_straight.json")},
+                    {"set", {{"simulation.t_final", 3}}},
+                    {"controllers",
+                     {{{"type", "smc"}, {"parameters", {{{"key", "controller.k1s"}, {"low", 1e3}, {"high", 1e7}, {"scale", "log"}}}}}}},
+                    {"objective", {{"terms", {{{"metric", metric_name(Metric::itae)}, {"weight", 1.0}}}}}},
+                    {"train", {{"sweep", "sweep.json"}, {"seed", 1}, {"draws", 2}}},
+                    {"test", {{"sweep", "sweep.json"}, {"seed", 2}, {"draws", 2}}},
+                    {"claims", {{"enabled", false}}}};
+    for (const char* d : {"a", "b"}) std::ofstream(root_ / d / "compare.json") << c.dump(2);
   }
   void write_sweep(const fs::path& p, double model_error) const {
     json s = load_json_file(test::source_path("sweeps/paper_straight_mc.json"));
@@ -91,7 +100,7 @@ TEST_F(MpiSetupTest, MonteCarloRanksWithAnotherSeedOrSweepContentOrABadOptionAre
   expect_refused(with(mc, {"--seed", "1"}), with(mc, {"--seed", "2"}), {"rank 1 differs from rank 0 in --seed", "\"1\"", "\"2\""});
   expect_refused(mc, with(mc, {"--stop-after", "2"}), {"rank 1 differs from rank 0 in --stop-after"});
   // A bad option or a missing file on rank 1: rank 0 creates nothing and names rank 1's error.
-  expect_refused(with(mc, {"--threads", "1"}), {"montecarlo", "sweep.json", "--out", out(), "--threads", "abc"},
+  expect_refused(mc, {"montecarlo", "sweep.json", "--out", out(), "--threads", "abc"},
                  {"rank 1 could not start (exit 2): --threads"});
   expect_refused(mc, {"montecarlo", "nosuch.json", "--out", out(), "--threads", "1", "--no-figures"},
                  {"rank 1 could not start (exit 2)", "nosuch.json"});
@@ -100,7 +109,7 @@ TEST_F(MpiSetupTest, MonteCarloRanksWithAnotherSeedOrSweepContentOrABadOptionAre
   EXPECT_TRUE(fs::exists(root_ / "out/summary.json"));
 }
 
-TEST_F(MpiSetupTest, TuneRanksWithAnotherSetBudgetOrReferencedSweepAreRefused) {
+TEST_F(MpiSetupTest, TuneAndCompareRanksWithAnotherSetBudgetOrReferencedSweepAreRefused) {
   const std::vector<std::string> tn = {"tune", "tune.json", "--out", out(), "--threads", "1", "--no-figures"};
   auto with = [&](std::vector<std::string> more) {
     std::vector<std::string> v = tn;
@@ -110,11 +119,18 @@ TEST_F(MpiSetupTest, TuneRanksWithAnotherSetBudgetOrReferencedSweepAreRefused) {
   // The tune files are equal; the sweep they name is not.
   expect_refused(tn, tn, {"rank 1 differs from rank 0 in the resolved train"});
   fs::copy_file(root_ / "a/sweep.json", root_ / "b/sweep.json", fs::copy_options::overwrite_existing);
-  expect_refused(with({"--set", "simulation.dt=0.01"}), with({"--set", "simulation.dt=0.02"}),
+  expect_refused(with({"--set", "controller.lambda2=2e4"}), with({"--set", "controller.lambda2=3e4"}),
                  {"rank 1 differs from rank 0 in --set"});
   expect_refused(with({"--budget", "4"}), with({"--budget", "5"}), {"rank 1 differs from rank 0 in --budget"});
   expect_refused(tn, with({"--seed", "7"}), {"rank 1 differs from rank 0 in --seed", "(not given)"});
   expect_refused(tn, {"tune", "missing.json", "--out", out()}, {"rank 1 could not start (exit 2)", "missing.json"});
+  const std::vector<std::string> cmp = {"compare", "compare.json", "--out", out(), "--threads", "1", "--no-figures"};
+  auto cwith = [&](std::vector<std::string> more) {
+    std::vector<std::string> v = cmp;
+    v.insert(v.end(), more.begin(), more.end());
+    return v;
+  };
+  expect_refused(cwith({"--budget", "4"}), cwith({"--budget", "5"}), {"rank 1 differs from rank 0 in --budget"});
   // --stop-after on every rank: exit 4 once rank 0 wrote everything (a worker's early 4 no longer aborts it).
   EXPECT_EQ(mpmd(with({"--stop-after", "3"}), with({"--stop-after", "3"})), 4) << err_;
   for (const char* f : {"summary.json", "report.md", "best.json", "history.csv"})

@@ -222,21 +222,6 @@ TEST(TuneScore, PenaltiesAreAsDocumented) {
 }
 
 // Every bad tune file: exit 2, the key named, nothing written.
-// One draw, a term of weight 2000 normalised at the start: the start scores min(2000, P = 1000) = P.
-TEST_F(TuneTest, AStartAtTheCapIsWarnedAbout) {
-  json j = straight(2, 3);
-  j["objective"]["terms"] = {{{"metric", metric_name(Metric::itae)}, {"weight", 2000.0}}};
-  const Cli r = run({"tune", file(j), "--out", (root_ / "cap").string(), "--threads", "1", "--no-figures"});
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("tune: warning: the start scores 1000 >= objective.divergence_penalty 1000 (0 of 1 training"),
-            std::string::npos)
-      << r.err;
-  j["objective"]["terms"][0]["weight"] = 1.0;  // the start scores 1: no warning
-  const Cli ok = run({"tune", file(j), "--out", (root_ / "ok").string(), "--threads", "1", "--no-figures"});
-  EXPECT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_EQ(ok.err.find("warning"), std::string::npos) << ok.err;
-}
-
 TEST_F(TuneTest, BadTuneFilesExit2NamingTheKeyAndWriteNothing) {
   struct Bad {
     std::function<void(json&)> edit;
