@@ -112,8 +112,9 @@ int main(int argc, char** argv) {
     FILE* capture = std::tmpfile();
     if (!std::freopen("/dev/null", "w", stdout) || !capture || ::dup2(::fileno(capture), 2) < 0) rc = 1;
     if (capture) early_stderr = ::fileno(capture);
+    if (rc != 0) MPI_Abort(MPI_COMM_WORLD, rc);  // before any collective: nobody waits for this rank yet
   }
-  if (rc == 0 && (distributed || rank == 0)) {
+  if (distributed || rank == 0) {
     usv::MpiDistributor d;
     usv::install_task_distributor(&d);
     if (rank != 0)
