@@ -13,6 +13,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -25,6 +27,9 @@ namespace usv::cli {
 inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitDiverged = 3, kExitIncomplete = 4,
                      kExitBusy = 5, kExitIo = 6;
 
+// The version `usvbench --version` prints (also an item of check_same_setup).
+inline constexpr const char* kVersion = "usvbench 0.1.0";
+
 // The help of the --progress option that simulate, reproduce, montecarlo, tune and compare share.
 inline constexpr const char* kProgressHelp =
     "auto (bar on a terminal, else a status line every 30 s), always (bar) or never";
@@ -35,6 +40,11 @@ inline constexpr const char* kProgressHelp =
 CLI::Validator integer_in(long lo, long hi);
 CLI::Validator seed_value();     // 0 .. 2^64 - 1, the parser of sweep and tune files
 CLI::Validator positive_real();  // a finite number > 0
+
+// `s` with every run of more than 200 characters without a space shortened to its
+// first 200 and "...(N bytes)": main() prints every error message through it, so
+// that a 100 KB --set value or key is not echoed whole (cli/options.cpp).
+std::string capped(const std::string& s);
 
 // One subcommand: its CLI11 node and the values its options are bound to.
 class Command {
@@ -49,6 +59,18 @@ class Command {
   CLI::App* sub = nullptr;
 };
 using CommandPtr = std::unique_ptr<Command>;
+
+// Under usvbench-mpi, every rank must run the same set-up: the command, its
+// options (but --threads, --out, --progress), the bytes of `files`, the
+// `resolved` items (name, digest of what the inputs resolve to), the version,
+// the executable and the plug-ins. Called once the inputs are loaded and
+// checked and before anything is written; a difference is an InputError (exit
+// 2) naming the rank and the item, on every rank (cli/setup_check.cpp,
+// TaskDistributor::check_same_setup). One process: nothing to compare.
+void check_same_setup(const Command& c, int threads, const std::vector<std::string>& files,
+                      const std::vector<std::pair<std::string, std::string>>& resolved);
+// FNV-1a 64 of `text` in hex: the value of a resolved item.
+std::string digest(const std::string& text);
 
 // `progress` is the one value every --progress option writes to (main() applies it
 // before run()).

@@ -2,6 +2,7 @@
 // without USVBENCH_HAVE_BENCHMARKS the subcommand exists and reports it was not built.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <system_error>
 #include <string>
 
@@ -32,7 +33,9 @@ class BenchCommand : public Command {
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (!ec) bo.usvbench_exe = self.string();
-    const usv::OutputLock lock(out, usv::ResultKind::bench);
+    usv::bench::check_bench_options(bo);  // before the folder exists
+    std::optional<usv::OutputLock> lock;
+    if (!usv::bench::lists_only(bo)) lock.emplace(out, usv::ResultKind::bench);
     usv::bench::run_bench(bo);
     return kExitOk;
 #else

@@ -25,7 +25,7 @@ using namespace usv::cli;
 int USVBENCH_CLI_MAIN(int argc, char** argv) {
   CLI::App app{"usvbench: trajectory-tracking control of underactuated surface vessels"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "usvbench 0.1.0");
+  app.set_version_flag("--version", kVersion);
   std::string progress_opt = "auto";
 
   // In the order of `usvbench --help`.
@@ -45,7 +45,7 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::fprintf(stderr, "usvbench: error: %s\nRun with --help for more information.\n", e.what());
+    std::fprintf(stderr, "usvbench: error: %s\nRun with --help for more information.\n", capped(e.what()).c_str());
     return kExitBadInput;
   }
 
@@ -62,7 +62,7 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
     std::fprintf(stderr, "usvbench: error: %s\n", e.what());
     return kExitBusy;
   } catch (const usv::InputError& e) {
-    std::fprintf(stderr, "usvbench: error: %s\n", e.what());
+    std::fprintf(stderr, "usvbench: error: %s\n", capped(e.what()).c_str());
     return kExitBadInput;
   } catch (const usv::IoError& e) {
     std::fprintf(stderr, "usvbench: I/O error: %s\n", usv::printable(e.what()).c_str());
