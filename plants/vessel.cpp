@@ -30,6 +30,9 @@ void VesselParams::validate(const std::string& path) const {
   require_coefficient(path, "d33", d33);
   if (tau_u_max) require_positive(path, "tau_u_max", *tau_u_max);
   if (tau_r_max) require_positive(path, "tau_r_max", *tau_r_max);
+  require_nonnegative(path, "tau_u_rate_max", tau_u_rate_max);
+  require_nonnegative(path, "tau_r_rate_max", tau_r_rate_max);
+  require_nonnegative(path, "actuator_time_constant", actuator_time_constant);
 }
 
 }  // namespace usv

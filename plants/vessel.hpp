@@ -23,13 +23,22 @@ struct VesselParams {
   // Actuator magnitude limits, applied by the plant; null = unlimited (the paper).
   std::optional<double> tau_u_max;  // N
   std::optional<double> tau_r_max;  // N m
+  // Actuator dynamics (plants/actuator.hpp), each 0 = off: rate limits of the
+  // applied surge force and yaw moment, and the time constant of the lag.
+  double tau_u_rate_max = 0;          // N/s
+  double tau_r_rate_max = 0;          // N m/s
+  double actuator_time_constant = 0;  // s
 
   template <class Self, class V>
   static void visit(Self& self, V& v) {
     v("m11", self.m11); v("m22", self.m22); v("m33", self.m33);
     v("d11", self.d11); v("d22", self.d22); v("d33", self.d33);
     v("tau_u_max", self.tau_u_max); v("tau_r_max", self.tau_r_max);
+    v("tau_u_rate_max", self.tau_u_rate_max); v("tau_r_rate_max", self.tau_r_rate_max);
+    v("actuator_time_constant", self.actuator_time_constant);
   }
+  // Whether the applied input is a state of the plant (a rate limit or a lag is on).
+  bool actuator_dynamics() const { return tau_u_rate_max > 0 || tau_r_rate_max > 0 || actuator_time_constant > 0; }
   void validate(const std::string& path) const;
 };
 
