@@ -35,6 +35,15 @@ class ListCommand : public Command {
     print_family("controllers", usv::controller_registry());
     print_family("observers", usv::observer_registry());
     print_family("integrators", usv::integrator_registry());
+    // The plant's sections with types of their own (docs/scenario.md, "Sea physics").
+    std::printf("currents (section current):\n");
+    std::printf("  %-12s %s\n", "none", "no current (default)");
+    std::printf("  %-12s %s\n", "constant", "uniform current: speed (m/s) towards direction (rad, earth frame)");
+    std::printf("  %-12s %s\n", "gauss_markov", "speed and direction as first-order Gauss-Markov processes");
+    std::printf("sensors (section sensors):\n");
+    std::printf("  %-12s %s\n", "noise", "Gaussian noise on position, heading, velocities, yaw rate; zero-order hold");
+    std::printf("actuators (section vessel):\n");
+    std::printf("  %-12s %s\n", "dynamics", "rate limits tau_u_rate_max, tau_r_rate_max and lag actuator_time_constant");
     return kExitOk;
   }
 };

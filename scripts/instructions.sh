@@ -9,14 +9,18 @@
 # is divided by the derivatives in the extra horizon, 4 per RK4 step x
 # (T2 - T1) / dt. Start-up, parsing and file writing cancel in the difference.
 #
-# usage: scripts/instructions.sh [BUILD_DIR] [T1] [T2]
+# usage: scripts/instructions.sh [BUILD_DIR] [T1] [T2] [KEY=VALUE ...]
 #   BUILD_DIR  default build (a Release build: the counts depend on the compiler flags)
+#   KEY=VALUE  --set overrides applied to every configuration, e.g. to count a
+#              feature: current.type=constant current.speed=0.5 (each word one
+#              override; no spaces inside a value)
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
 t1="${2:-2}"
 t2="${3:-4}"
+extra=("${@:4}")
 dt="1e-3"
 bin="$build/usvbench"
 [ -x "$bin" ] || { echo "instructions.sh: no $bin (build first)" >&2; exit 1; }
@@ -48,7 +52,7 @@ total_ir() {  # scenario, horizon, overrides...
   local scen="$1" horizon="$2"; shift 2
   local sets=(--set "simulation.t_final=$horizon" --set "simulation.dt=$dt" --set simulation.integrator=rk4
               --set simulation.output_interval=1)
-  for s in "$@"; do sets+=(--set "$s"); done
+  for s in "$@" "${extra[@]}"; do sets+=(--set "$s"); done
   local out="$work/cg.$RANDOM.out"
   CI=1 valgrind --tool=callgrind --callgrind-out-file="$out" "$bin" simulate "$scen" --out "$work/run" "${sets[@]}" \
     >/dev/null 2>"$work/valgrind.log" || { cat "$work/valgrind.log" >&2; exit 1; }
@@ -58,6 +62,7 @@ total_ir() {  # scenario, horizon, overrides...
 steps=$("$py" -c "print(round(($t2 - $t1) / $dt))")
 derivs=$((4 * steps))
 printf '# paper_straight, RK4 dt %s, Ir(%s s) vs Ir(%s s): %s extra steps, %s derivatives\n' "$dt" "$t1" "$t2" "$steps" "$derivs"
+[ ${#extra[@]} -eq 0 ] || printf '# with --set %s\n' "${extra[*]}"
 printf '| %-26s | %14s | %14s | %18s |\n' "controller/observer" "Ir ($t1 s)" "Ir ($t2 s)" "Ir per derivative"
 printf '| %-26s | %14s | %14s | %18s |\n' "---" "---" "---" "---"
 for c in "${configs[@]}"; do

@@ -106,19 +106,29 @@ const json& section(const json& j, const char* key, const json& empty) {
   auto it = j.find(key);
   return it == j.end() ? empty : *it;
 }
+
+// The lag's explicit integration (RK4 with dt) is stable for T >= dt
+// (h lambda = -dt/T >= -1, inside RK4's interval (-2.78, 0)).
+void check_actuator_lag(const VesselParams& v, const SimulationParams& sim) {
+  if (v.actuator_time_constant > 0 && v.actuator_time_constant < sim.dt)
+    fail_key("vessel", "actuator_time_constant",
+             "must be 0 (no lag) or at least simulation.dt (got " + format_number(v.actuator_time_constant) +
+                 ", dt " + format_number(sim.dt) + ")");
+}
 }  // namespace
 
 Scenario build_scenario(const json& j) {
   if (!j.is_object()) throw InputError("scenario: must be a JSON object");
-  static const char* kSections[] = {"description", "vessel",   "reference",  "disturbance", "initial",    "guidance",
-                                    "controller",  "observer", "simulation", "metrics",     "model_error"};
+  static const char* kSections[] = {"description", "vessel",   "reference",  "disturbance", "initial",
+                                    "guidance",    "controller", "observer", "simulation",  "metrics",
+                                    "model_error", "current",  "sensors"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool ok = false;
     for (const char* s : kSections) ok = ok || it.key() == s;
     if (!ok)
       throw InputError(it.key() + ": unknown scenario section (known: description, vessel, reference, "
                                   "disturbance, initial, guidance, controller, observer, simulation, metrics, "
-                                  "model_error)");
+                                  "model_error, current, sensors)");
   }
   const json empty = json::object();
   Scenario s;
@@ -145,7 +155,12 @@ Scenario build_scenario(const json& j) {
                                               ControllerContext{s.nominal, s.guidance}, "binn_ntsm");
   s.observer = observer_registry().create(section(j, "observer", empty), "observer",
                                           ObserverContext{s.nominal, s.disturbance}, "neso");
-  if (6 + s.controller->state_size() + s.observer->state_size() > kMaxStateSize)
+  check_actuator_lag(s.nominal, s.sim);
+  s.current = std::make_shared<const Current>(read_current(section(j, "current", empty), "current"), s.sim.seed,
+                                              s.sim.t_final);
+  s.sensors = read_params<SensorParams>(section(j, "sensors", empty), "sensors", false);
+  const int actuator_states = s.vessel.actuator_dynamics() ? 2 : 0;
+  if (6 + s.controller->state_size() + s.observer->state_size() + actuator_states > kMaxStateSize)
     throw InputError("controller/observer: closed-loop state exceeds " + std::to_string(kMaxStateSize));
   if (s.controller->extra_diagnostic_names().size() > static_cast<std::size_t>(ControlDiagnostics::kMaxExtra))
     throw std::logic_error("controller: more extra diagnostics than ControlDiagnostics::kMaxExtra");
@@ -165,7 +180,14 @@ json Scenario::resolved() const {
   j["observer"] = observer->to_json();
   j["simulation"] = write_params(sim);
   j["metrics"] = write_params(metrics);
+  j["current"] = write_current(current->params());
+  j["sensors"] = write_params(sensors);
   return j;
+}
+
+double Scenario::sensor_sample_period() const {
+  if (sensors.sample_period) return *sensors.sample_period;
+  return sim.control_period > 0 ? sim.control_period : sim.dt;
 }
 
 void apply_override(json& scenario, const std::string& assignment) {

@@ -12,6 +12,8 @@
 #include "core/params.hpp"
 #include "disturbances/disturbance.hpp"
 #include "observers/observer.hpp"
+#include "plants/current.hpp"
+#include "plants/sensors.hpp"
 #include "plants/vessel.hpp"
 #include "references/reference.hpp"
 
@@ -91,7 +93,12 @@ struct Scenario {
   std::shared_ptr<const Observer> observer;
   SimulationParams sim;
   MetricsParams metrics;
+  std::shared_ptr<const Current> current;  // section "current"
+  SensorParams sensors;                    // section "sensors"
 
+  // The sensors' sample period T_s: sensors.sample_period, else
+  // simulation.control_period when > 0, else simulation.dt (plants/sensors.hpp).
+  double sensor_sample_period() const;
   // The fully resolved scenario: every default filled in; building from it
   // gives the same run.
   json resolved() const;

@@ -187,7 +187,8 @@ Sweep sweep_from_json(const json& j, const std::string& base_dir) {
       if (other.name == cfg.name) fail_key(path, "name", "duplicate configuration name \"" + cfg.name + "\"");
     cfg.sections = json::object();
     if (const json* frag = cr.find("fragment")) cfg.sections = load_maybe_path(*frag, base_dir, path + ".fragment");
-    for (const char* sec : {"controller", "observer", "vessel", "model_error", "simulation", "metrics"})
+    for (const char* sec :
+         {"controller", "observer", "vessel", "model_error", "simulation", "metrics", "current", "sensors"})
       if (const json* v = cr.find(sec)) cfg.sections[sec] = *v;
     cr.finish();
     s.configs.push_back(cfg);
