@@ -49,6 +49,8 @@ enum class Missing { censored, absent };
   X(chattering_tau_u, "N/s", lower, absent, true, true, "total variation of tau_u per second (applied)")            \
   X(chattering_tau_r, "N m/s", lower, absent, true, true, "total variation of tau_r per second (applied)")          \
   X(saturated_fraction, "1", lower, absent, true, true, "fraction of time the command exceeded an actuator limit") \
+  X(rate_saturated_fraction, "1", lower, absent, false, true,                                                       \
+    "fraction of time an actuator rate limit was active (vessel.tau_u_rate_max, tau_r_rate_max)")                   \
   X(dist_rms_error_u, "N", lower, absent, true, true,                                                                \
     "RMS of tau_du^ minus the lumped surge disturbance the observer estimates (external + model error)")            \
   X(dist_rms_error_v, "N", lower, absent, true, true, "RMS of tau_dv^ minus the lumped sway disturbance")           \

@@ -22,6 +22,7 @@ inline void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
   g[kEffortU] = sq(s.tau[0]);
   g[kEffortR] = sq(s.tau[2]);
   g[kSaturated] = s.saturated ? 1.0 : 0.0;
+  g[kRateSaturated] = s.rate_saturated ? 1.0 : 0.0;
   const int err[3] = {kDistErrU, kDistErrV, kDistErrR};
   const int ext[3] = {kDistErrExtU, kDistErrExtV, kDistErrExtR};
   const int lumped[3] = {kDistSqU, kDistSqV, kDistSqR};
@@ -58,7 +59,7 @@ inline void MetricsAccumulator::integrate(const StepInfo& s, double e2, double h
       _mm_mul_pd(lump, lump),                                                      // kDistSqU, kDistSqV
       _mm_mul_pd(r_err, r_err),                                                    // kDistErrR, kDistErrExtR
       _mm_set_pd(s.saturated ? 1.0 : 0.0, sq(s.tau_d_lumped[2])),                  // kDistSqR, kSaturated
-      _mm_set_pd(0.0, s.t * s.ep)};                                                // kItae, padding
+      _mm_set_pd(s.rate_saturated ? 1.0 : 0.0, s.t * s.ep)};                       // kItae, kRateSaturated
   if (!first) {
     const __m128d h2 = _mm_set1_pd(hh);
     for (int k = 0; k < kPackets; ++k) {
@@ -152,6 +153,7 @@ RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
     r[M::chattering_tau_u] = chattering_u_ / T;
     r[M::chattering_tau_r] = chattering_r_ / T;
     r[M::saturated_fraction] = I[kSaturated] / T;
+    r[M::rate_saturated_fraction] = I[kRateSaturated] / T;
     const M err[3] = {M::dist_rms_error_u, M::dist_rms_error_v, M::dist_rms_error_r};
     const M ext[3] = {M::dist_rms_error_ext_u, M::dist_rms_error_ext_v, M::dist_rms_error_ext_r};
     const M rms[3] = {M::dist_rms_u, M::dist_rms_v, M::dist_rms_r};

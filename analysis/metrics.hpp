@@ -36,7 +36,7 @@ class MetricsAccumulator final : public SampleSink {
     kDistSqU, kDistSqV,               // tau_d,lumped^2, channels u, v
     kDistErrR, kDistErrExtR,          // the same two errors, channel r
     kDistSqR, kSaturated,             // tau_d,lumped,r^2, the saturation indicator
-    kItae,                            // t e_p
+    kItae, kRateSaturated,            // t e_p, the rate-limit indicator
     kIntegrals
   };
   // Padded to whole SSE2 packets (2 doubles) and 16-byte aligned, so that the

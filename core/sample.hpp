@@ -40,6 +40,7 @@ struct StepInfo {
   Vec3 tau_d_hat = Vec3::Zero();     // the observer's estimate
   Vec3 tau_d_lumped = Vec3::Zero();  // external + model error: what a nominal-model observer can estimate
   bool saturated = false;            // the command exceeded an actuator limit
+  bool rate_saturated = false;       // an actuator rate limit was active (plants/actuator.hpp)
   bool b_guarded = false;            // the controller hit its |b| >= b_min guard
   bool command_finite = true;        // the commanded tau (before the limits) is finite
   bool surfaces_finite = true;       // the controller's sliding surfaces s1, s2 are finite

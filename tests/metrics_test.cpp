@@ -43,7 +43,8 @@ double rel(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b)
 // The plain accumulation (the accumulator as it was before its integrands were
 // packed into SSE2 packets): one array of integrands per node, scalar loops.
 struct PlainMetrics {
-  enum { kIae, kIse, kItae, kIaeUe, kIaeVe, kEffortU, kEffortR, kSaturated, kDistErr, kDistErrExt = kDistErr + 3,
+  enum { kIae, kIse, kItae, kIaeUe, kIaeVe, kEffortU, kEffortR, kSaturated, kRateSaturated, kDistErr,
+         kDistErrExt = kDistErr + 3,
          kDistSq = kDistErrExt + 3, kN = kDistSq + 3 };
   double band, steady_start, vband;
   bool have_prev = false;
@@ -65,6 +66,7 @@ struct PlainMetrics {
     g[kEffortU] = sq(s.tau[0]);
     g[kEffortR] = sq(s.tau[2]);
     g[kSaturated] = s.saturated ? 1.0 : 0.0;
+    g[kRateSaturated] = s.rate_saturated ? 1.0 : 0.0;
     for (int i = 0; i < 3; ++i) {
       g[kDistErr + i] = sq(s.tau_d_hat[i] - s.tau_d_lumped[i]);
       g[kDistErrExt + i] = sq(s.tau_d_hat[i] - s.tau_d[i]);
@@ -134,6 +136,7 @@ struct PlainMetrics {
       r[M::chattering_tau_u] = chat_u / T;
       r[M::chattering_tau_r] = chat_r / T;
       r[M::saturated_fraction] = I[kSaturated] / T;
+      r[M::rate_saturated_fraction] = I[kRateSaturated] / T;
       const M err[3] = {M::dist_rms_error_u, M::dist_rms_error_v, M::dist_rms_error_r};
       const M ext[3] = {M::dist_rms_error_ext_u, M::dist_rms_error_ext_v, M::dist_rms_error_ext_r};
       const M rms[3] = {M::dist_rms_u, M::dist_rms_v, M::dist_rms_r};
@@ -174,6 +177,7 @@ TEST(MetricsAccumulator, PackedAccumulationEqualsThePlainScalarFormBitForBit) {
       s.tau_d_hat = Vec3(wide(), wide(), wide());
       s.tau_d_lumped = Vec3(wide(), wide(), wide());
       s.saturated = u(g) > 0.3;
+      s.rate_saturated = u(g) > 0.6;
       acc.on_step(s);
       plain.on_step(s);
       t += 1e-3 * (1.0 + 0.5 * u(g));  // uneven steps, as DP5 takes them
@@ -275,9 +279,11 @@ TEST(MetricsAccumulator, SaturatedFractionIsTheTrapezoidOfTheIndicator) {
   for (int k = 0; k <= 10; ++k) {
     StepInfo s = node(k, 0);
     s.saturated = k >= 2 && k <= 5;
+    s.rate_saturated = k >= 7;  // [7, 10] fully, [6, 7] half: 3.5 of 10
     acc.on_step(s);
   }
   EXPECT_DOUBLE_EQ(acc.result(RunStatus{})[Metric::saturated_fraction], 0.4);
+  EXPECT_DOUBLE_EQ(acc.result(RunStatus{})[Metric::rate_saturated_fraction], 0.35);
 }
 
 TEST(MetricsAccumulator, SteadyRmsIsNullWhenTheRunEndsBeforeItsWindow) {

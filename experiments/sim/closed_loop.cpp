@@ -5,8 +5,8 @@
 namespace usv {
 
 ClosedLoop::ClosedLoop(const Scenario& s)
-    : s_(s), vessel_(s.vessel), nc_(s.controller->state_size()), no_(s.observer->state_size()),
-      n_(6 + nc_ + no_) {}
+    : s_(s), vessel_(s.vessel), sea_(s), nc_(s.controller->state_size()), no_(s.observer->state_size()),
+      n_(6 + nc_ + no_ + sea_.actuator_states()) {}
 
 StateVec ClosedLoop::initial_state() const {
   StateVec x = StateVec::Zero(n_);
@@ -15,8 +15,10 @@ StateVec ClosedLoop::initial_state() const {
   x0.nu = s_.initial.nu;
   x.segment<3>(0) = x0.eta;
   x.segment<3>(3) = x0.nu;
-  s_.controller->init_state(x0, s_.reference->eval(0.0), x.data() + 6);
-  s_.observer->init_state(x0, x.data() + 6 + nc_);
+  // The controller and the observer start from the first measurement.
+  const VesselState y0 = sea_.sensors_on() ? sea_.measure(x0, time_inputs(0.0).sea) : x0;
+  s_.controller->init_state(y0, s_.reference->eval(0.0), x.data() + 6);
+  s_.observer->init_state(y0, x.data() + 6 + nc_);
   return x;
 }
 
@@ -30,6 +32,7 @@ void ClosedLoop::time_inputs(double t, TimeInputs& out) const {
   out.t = t;
   out.ref = s_.reference->eval(t);
   out.tau_d = s_.disturbance->eval(t);
+  sea_.time_inputs(t, out.sea);
 }
 
 Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const {
@@ -37,6 +40,7 @@ Vec3 ClosedLoop::control(double t, const StateVec& x, StateVec& dx, Sample* rec,
   in.t = t;
   in.ref = s_.reference->eval(t);
   if (rec) in.tau_d = s_.disturbance->eval(t);
+  sea_.time_inputs(t, in.sea);
   return control(in, x, dx, rec, info);
 }
 
@@ -51,11 +55,14 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
                                                            Sample* rec, StepInfo* info) const {
   const double t = in.t;
   const VesselState vs = vessel_state(x);
+  VesselState measured;  // the controller and the observer see y (sensor noise); the metrics x
+  if (sea_.sensors_on()) measured = sea_.measure(vs, in.sea);
+  const VesselState& y = sea_.sensors_on() ? measured : vs;
   const RefPoint& ref = in.ref;
   DisturbanceEstimate est;
   const double* xo = x.data() + 6 + nc_;
   double* xo_dot = dx.data() + 6 + nc_;
-  s_.observer->evaluate(t, vs, xo, est, xo_dot);
+  s_.observer->evaluate(t, y, xo, est, xo_dot);
   // Recorded: the diagnostics straight into the record, from a fresh one (a
   // controller writes only its own extras). Otherwise into a per-thread
   // scratch record (stage_diagnostics()): a node reads only ue, ve, s1, s2
@@ -63,9 +70,9 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
   if (rec) rec->diag = ControlDiagnostics{};
   ControlDiagnostics& diag = rec ? rec->diag : stage_diagnostics();
   if (!rec) diag.s1 = diag.s2 = 0;  // checked below: not a value left by another run on this thread
-  const Vec3 tau_cmd = s_.controller->compute(t, vs, ref, est, x.data() + 6, dx.data() + 6, diag);
-  const Vec3 tau = vessel_.apply_limits(tau_cmd);
-  s_.observer->add_input(vs, tau, xo, xo_dot);
+  const Vec3 tau_cmd = s_.controller->compute(t, y, ref, est, x.data() + 6, dx.data() + 6, diag);
+  const Vec3 tau = sea_.actuator_on() ? actuate(tau_cmd, x, dx) : vessel_.apply_limits(tau_cmd);
+  s_.observer->add_input(y, tau, xo, xo_dot);
   if (info) {
     info->t = t;
     const double xe = vs.eta[0] - ref.xd, ye = vs.eta[1] - ref.yd;
@@ -75,6 +82,7 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
     info->tau = tau;
     info->tau_d_hat = est.tau_d_hat;
     info->saturated = vessel_.saturated(tau_cmd);
+    info->rate_saturated = sea_.actuator_on() && sea_.actuator().rate_limited(tau_cmd, x.data() + actuator_offset());
     info->b_guarded = diag.b_guarded;
     info->command_finite = tau_cmd.allFinite();
     // A surface can overflow while sat() keeps the command finite (|ue|^(p1/q1) for a huge p1/q1).
@@ -89,7 +97,7 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
     rec->tau_d = in.tau_d;
     rec->tau_d_hat = est.tau_d_hat;
     rec->saturated = vessel_.saturated(tau_cmd);
-    rec->has_state_estimate = s_.observer->state_estimate(vs, xo, rec->eta_hat, rec->nu_hat);
+    rec->has_state_estimate = s_.observer->state_estimate(y, xo, rec->eta_hat, rec->nu_hat);
   }
   return tau;
 }
@@ -98,6 +106,7 @@ void ClosedLoop::plant_derivative(double t, const StateVec& x, const Vec3& tau, 
   TimeInputs in;  // the plant reads the disturbance only
   in.t = t;
   in.tau_d = s_.disturbance->eval(t);
+  sea_.time_inputs(t, in.sea);
   plant_derivative(in, x, tau, dx, info);
 }
 
@@ -111,12 +120,17 @@ void ClosedLoop::plant_derivative(const TimeInputs& in, const StateVec& x, const
   const VesselState vs = vessel_state(x);
   const Vec3& tau_d = in.tau_d;
   Vec3 eta_dot, nu_dot;
-  vessel_.derivative(vs, tau, tau_d, eta_dot, nu_dot);
+  if (sea_.current_on())
+    SeaLoop::plant(vessel_.params(), vs, tau, tau_d, in.sea, eta_dot, nu_dot);
+  else
+    vessel_.derivative(vs, tau, tau_d, eta_dot, nu_dot);
   dx.segment<3>(0) = eta_dot;
   dx.segment<3>(3) = nu_dot;
   if (info) {
     info->tau_d = tau_d;
-    info->tau_d_lumped = lumped_disturbance(s_.nominal, vessel_.params(), vs.nu, nu_dot, tau_d);
+    // In a current the plant is not eq. 3, so the lumped disturbance comes from the motion itself.
+    info->tau_d_lumped = sea_.current_on() ? lumped_from_motion(s_.nominal, vs.nu, nu_dot, tau)
+                                           : lumped_disturbance(s_.nominal, vessel_.params(), vs.nu, nu_dot, tau_d);
   }
 }
 

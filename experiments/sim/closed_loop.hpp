@@ -14,15 +14,17 @@
 
 #include "core/sample.hpp"
 #include "experiments/sim/scenario.hpp"
+#include "experiments/sim/sea.hpp"
 
 namespace usv {
 
 // What the closed loop reads from time alone: the reference and the true
-// disturbance at t.
+// disturbance at t, and the sea physics' current and sensor noise.
 struct TimeInputs {
   double t = std::numeric_limits<double>::quiet_NaN();
   RefPoint ref;
   Vec3 tau_d = Vec3::Zero();
+  SeaInputs sea;
 };
 
 // x[0..5] of an RK stage were just written as the packets [0,1] [2,3] [4,5]
@@ -52,6 +54,9 @@ class ClosedLoop {
   int size() const { return n_; }
   int controller_offset() const { return 6; }
   int observer_offset() const { return 6 + nc_; }
+  // The applied input's states (Actuator::kStates of them when the actuator has dynamics).
+  int actuator_offset() const { return 6 + nc_ + no_; }
+  const SeaLoop& sea() const { return sea_; }
   StateVec initial_state() const;
 
   // Continuous-time closed loop: controller and observer evaluated in every stage.
@@ -105,23 +110,38 @@ class ClosedLoop {
   // more call frame per stage.
   void stage_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx) const {
     const VesselState vs = vessel_state(x);
+    VesselState measured;  // the controller and the observer see y (sensor noise), the plant x
+    if (sea_.sensors_on()) measured = sea_.measure(vs, in.sea);
+    const VesselState& y = sea_.sensors_on() ? measured : vs;
     const double* xo = x.data() + 6 + nc_;
     double* const out = dx.data();
     double* xo_dot = out + 6 + nc_;
     DisturbanceEstimate est;
-    s_.observer->evaluate(in.t, vs, xo, est, xo_dot);
-    const Vec3 tau = vessel_.apply_limits(s_.controller->compute_stage(in.t, vs, in.ref, est, x.data() + 6, out + 6));
-    s_.observer->add_input(vs, tau, xo, xo_dot);
+    s_.observer->evaluate(in.t, y, xo, est, xo_dot);
+    const Vec3 tau_cmd = s_.controller->compute_stage(in.t, y, in.ref, est, x.data() + 6, out + 6);
+    const Vec3 tau = sea_.actuator_on() ? actuate(tau_cmd, x, dx) : vessel_.apply_limits(tau_cmd);
+    s_.observer->add_input(y, tau, xo, xo_dot);
     Vec3 eta_dot, nu_dot;
-    vessel_.derivative(vs, tau, in.tau_d, eta_dot, nu_dot);
+    if (sea_.current_on())
+      SeaLoop::plant(vessel_.params(), vs, tau, in.tau_d, in.sea, eta_dot, nu_dot);
+    else
+      vessel_.derivative(vs, tau, in.tau_d, eta_dot, nu_dot);
     for (int i = 0; i < 3; ++i) {
       out[i] = eta_dot[i];
       out[3 + i] = nu_dot[i];
     }
   }
 
+  // The applied input from the actuator states, their derivative into dx.
+  Vec3 actuate(const Vec3& tau_cmd, const StateVec& x, StateVec& dx) const {
+    const double* a = x.data() + actuator_offset();
+    sea_.actuator().derivative(tau_cmd, a, dx.data() + actuator_offset());
+    return sea_.actuator().applied(tau_cmd, a);
+  }
+
   Scenario s_;  // a copy: shares the immutable plug-ins, so the loop outlives its argument
   Vessel vessel_;
+  SeaLoop sea_;
   int nc_, no_, n_;
 };
 
@@ -150,6 +170,7 @@ class TimeInputCache {
         in_.t = t;
         in_.ref = loop_.scenario().reference->eval(t);
         in_.tau_d = dist_->eval(t);
+        loop_.sea().time_inputs(t, in_.sea);
       } else {
         loop_.time_inputs(t, in_);
       }

@@ -1,14 +1,12 @@
 #include "experiments/sim/simulation.hpp"
 
-#include "core/interrupt.hpp"
-
 #include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 
-
+#include "core/interrupt.hpp"
 #include "experiments/sim/closed_loop.hpp"
 #include "experiments/sim/state_checks.hpp"
 #include "integrators/integrator.hpp"
@@ -16,7 +14,6 @@
 #include "integrators/sampled_data.hpp"
 
 namespace usv {
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -103,7 +100,7 @@ class SampledModel final : public LoopModel {
  public:
   using LoopModel::LoopModel;
   void derivative(double t, const StateVec& x, StateVec& dx) const override {
-    loop_.plant_derivative(inputs_.at(t), x, tau_held_, dx);
+    loop_.plant_derivative(inputs_.at(t), x, held_.on() ? held_.applied(t) : tau_held_, dx);
     dx.tail(dx.size() - 6).setZero();
   }
   void node(double t, const StateVec& x, StateVec& f, StepInfo& info, Sample* rec, bool last) override {
@@ -113,6 +110,7 @@ class SampledModel final : public LoopModel {
       loop_.plant_derivative(t, x, tau, f, &info);
     } else {
       tau_held_ = loop_.control(t, x, f, &ctrl_, &info);
+      if (held_.on()) held_.hold(loop_.scenario().sim, t, ctrl_.tau_cmd, x, f);
       loop_.plant_derivative(t, x, tau_held_, f, &info);
     }
     if (rec) output(t, x, *rec);
@@ -120,6 +118,7 @@ class SampledModel final : public LoopModel {
   void output(double t, const StateVec& x, Sample& rec) const override {
     rec = ctrl_;
     rec.t = t;
+    if (held_.on()) rec.tau = held_.applied(t);
     rec.x = vessel_state(x);
     rec.ref = loop_.scenario().reference->eval(t);
     rec.tau_d = loop_.scenario().disturbance->eval(t);
@@ -128,6 +127,7 @@ class SampledModel final : public LoopModel {
  private:
   Vec3 tau_held_ = Vec3::Zero();
   Sample ctrl_;  // the latest control sample
+  HeldActuator held_{loop_.sea(), loop_.actuator_offset()};  // with actuator dynamics: the applied input under the held command
 };
 
 // The output instants: k output_interval and t_final. On a fixed grid they are
