@@ -66,6 +66,9 @@ TEST(SeaPhysicsScenario, BadInputNamesTheKey) {
   EXPECT_NE(error_building({{"vessel", {{"actuator_time_constant", 1e-4}}}}).find("vessel.actuator_time_constant"),
             std::string::npos);
   EXPECT_NE(error_building({{"currents", json::object()}}).find("unknown scenario section"), std::string::npos);
+  EXPECT_NE(error_building({{"sensors", {{"position_std", 1.0}}}, {"simulation", {{"integrator", "dp5"}}}})
+                .find("simulation.integrator"),
+            std::string::npos);
 }
 
 TEST(SeaPhysicsScenario, SweepVariablesDrawTheNewKeys) {

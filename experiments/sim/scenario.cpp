@@ -159,6 +159,9 @@ Scenario build_scenario(const json& j) {
   s.current = std::make_shared<const Current>(read_current(section(j, "current", empty), "current"), s.sim.seed,
                                               s.sim.t_final);
   s.sensors = read_params<SensorParams>(section(j, "sensors", empty), "sensors", false);
+  if (s.sensors.on() && s.sim.integrator != "rk4")  // dp5's error control would shrink its step to every jump
+    fail_key("simulation", "integrator", "must be \"rk4\" with sensor noise, which jumps every sample period (got \"" +
+                                             s.sim.integrator + "\")");
   const int actuator_states = s.vessel.actuator_dynamics() ? 2 : 0;
   if (6 + s.controller->state_size() + s.observer->state_size() + actuator_states > kMaxStateSize)
     throw InputError("controller/observer: closed-loop state exceeds " + std::to_string(kMaxStateSize));
