@@ -66,10 +66,7 @@ class SensorNoise {
 
 // The measurement y = x + n.
 inline VesselState measured(const VesselState& x, const VesselState& n) {
-  VesselState y;
-  y.eta = x.eta + n.eta;
-  y.nu = x.nu + n.nu;
-  return y;
+  return VesselState(x.eta + n.eta, x.nu + n.nu);  // with cos, sin of the measured heading
 }
 
 }  // namespace usv

@@ -57,7 +57,7 @@ class SeaLoop {
   // The plant in the current (plants/current.hpp), `vessel` the plant's parameters.
   static void plant(const VesselParams& vessel, const VesselState& x, const Vec3& tau, const Vec3& tau_d,
                     const SeaInputs& in, Vec3& eta_dot, Vec3& nu_dot) {
-    const CosSin cs = heading_cos_sin(x.eta[2]);
+    const CosSin cs = x.heading();
     derivative_in_current(vessel, cs.c, cs.s, x, tau, tau_d, in.V, in.V_dot, eta_dot, nu_dot);
   }
 
