@@ -202,3 +202,23 @@ TEST(SeaPhysicsLoop, FusedStageEqualsTheNodePathWithEveryFeatureOn) {
 
 }  // namespace
 }  // namespace usv
+
+namespace usv {
+namespace {
+
+TEST(SeaPhysicsLoop, ActuatorStatesAndEveryFeatureTakeTheOneRk4Path) {
+  json j = base(0.2, 1e-3, 0.1);
+  j["vessel"] = {{"tau_u_rate_max", 1e5}, {"tau_r_rate_max", 4e5}, {"actuator_time_constant", 0.5}};
+  j["current"] = {{"type", "constant"}, {"speed", 0.5}, {"direction", 1.0}};
+  j["sensors"] = {{"position_std", 1.5}};
+  const Scenario s = build_scenario(j);
+  ASSERT_EQ(ClosedLoop(s).size(), 6 + s.controller->state_size() + s.observer->state_size() + 2);
+  SampleSink none;
+  LoopPath path = LoopPath::stepper_interface;
+  const RunStatus st = run_simulation(s, none, {}, path);
+  EXPECT_EQ(path, LoopPath::rk4_inlined);
+  EXPECT_EQ(st.steps, 200);
+}
+
+}  // namespace
+}  // namespace usv
