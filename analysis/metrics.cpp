@@ -18,6 +18,7 @@ inline void MetricsAccumulator::integrands(const StepInfo& s, Integrands& g) {
   g[kEffortU] = sq(s.tau[0]);
   g[kEffortR] = sq(s.tau[2]);
   g[kSaturated] = s.saturated ? 1.0 : 0.0;
+  g[kRateSaturated] = s.rate_saturated ? 1.0 : 0.0;
   const int err[3] = {kDistErrU, kDistErrV, kDistErrR};
   const int ext[3] = {kDistErrExtU, kDistErrExtV, kDistErrExtR};
   const int lumped[3] = {kDistSqU, kDistSqV, kDistSqR};
@@ -110,6 +111,7 @@ RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
     r[M::chattering_tau_u] = chattering_u_ / T;
     r[M::chattering_tau_r] = chattering_r_ / T;
     r[M::saturated_fraction] = I[kSaturated] / T;
+    r[M::rate_saturated_fraction] = I[kRateSaturated] / T;
     const M err[3] = {M::dist_rms_error_u, M::dist_rms_error_v, M::dist_rms_error_r};
     const M ext[3] = {M::dist_rms_error_ext_u, M::dist_rms_error_ext_v, M::dist_rms_error_ext_r};
     const M rms[3] = {M::dist_rms_u, M::dist_rms_v, M::dist_rms_r};

@@ -32,6 +32,7 @@ class MetricsAccumulator final : public SampleSink {
     kIaeUe, kIaeVe,                          // |u_e|, |v_e|
     kEffortU, kEffortR,                      // tau_u^2, tau_r^2
     kSaturated,                              // the saturation indicator
+    kRateSaturated,                          // the rate-limit indicator
     kDistErrU, kDistErrV, kDistErrR,         // (tau_d^ - tau_d,lumped)^2 per channel
     kDistErrExtU, kDistErrExtV, kDistErrExtR,  // (tau_d^ - tau_d)^2 per channel
     kDistSqU, kDistSqV, kDistSqR,            // tau_d,lumped^2 per channel

@@ -19,7 +19,8 @@ namespace {
 // The plain accumulation (the accumulator as it was before its integrands were
 // packed into SSE2 packets): one array of integrands per node, scalar loops.
 struct PlainMetrics {
-  enum { kIae, kIse, kItae, kIaeUe, kIaeVe, kEffortU, kEffortR, kSaturated, kDistErr, kDistErrExt = kDistErr + 3,
+  enum { kIae, kIse, kItae, kIaeUe, kIaeVe, kEffortU, kEffortR, kSaturated, kRateSaturated, kDistErr,
+         kDistErrExt = kDistErr + 3,
          kDistSq = kDistErrExt + 3, kN = kDistSq + 3 };
   double band, steady_start, vband;
   bool have_prev = false;
@@ -41,6 +42,7 @@ struct PlainMetrics {
     g[kEffortU] = sq(s.tau[0]);
     g[kEffortR] = sq(s.tau[2]);
     g[kSaturated] = s.saturated ? 1.0 : 0.0;
+    g[kRateSaturated] = s.rate_saturated ? 1.0 : 0.0;
     for (int i = 0; i < 3; ++i) {
       g[kDistErr + i] = sq(s.tau_d_hat[i] - s.tau_d_lumped[i]);
       g[kDistErrExt + i] = sq(s.tau_d_hat[i] - s.tau_d[i]);
@@ -110,6 +112,7 @@ struct PlainMetrics {
       r[M::chattering_tau_u] = chat_u / T;
       r[M::chattering_tau_r] = chat_r / T;
       r[M::saturated_fraction] = I[kSaturated] / T;
+      r[M::rate_saturated_fraction] = I[kRateSaturated] / T;
       const M err[3] = {M::dist_rms_error_u, M::dist_rms_error_v, M::dist_rms_error_r};
       const M ext[3] = {M::dist_rms_error_ext_u, M::dist_rms_error_ext_v, M::dist_rms_error_ext_r};
       const M rms[3] = {M::dist_rms_u, M::dist_rms_v, M::dist_rms_r};
@@ -150,6 +153,7 @@ TEST(MetricsAccumulator, PackedAccumulationEqualsThePlainScalarFormBitForBit) {
       s.tau_d_hat = Vec3(wide(), wide(), wide());
       s.tau_d_lumped = Vec3(wide(), wide(), wide());
       s.saturated = u(g) > 0.3;
+      s.rate_saturated = u(g) > 0.6;
       acc.on_step(s);
       plain.on_step(s);
       t += 1e-3 * (1.0 + 0.5 * u(g));  // uneven steps, as DP5 takes them

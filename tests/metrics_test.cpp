@@ -124,9 +124,11 @@ TEST(MetricsAccumulator, SaturatedFractionIsTheTrapezoidOfTheIndicator) {
   for (int k = 0; k <= 10; ++k) {
     StepInfo s = node(k, 0);
     s.saturated = k >= 2 && k <= 5;
+    s.rate_saturated = k >= 7;  // [7, 10] fully, [6, 7] half: 3.5 of 10
     acc.on_step(s);
   }
   EXPECT_DOUBLE_EQ(acc.result(RunStatus{})[Metric::saturated_fraction], 0.4);
+  EXPECT_DOUBLE_EQ(acc.result(RunStatus{})[Metric::rate_saturated_fraction], 0.35);
 }
 
 TEST(MetricsAccumulator, SteadyRmsIsNullWhenTheRunEndsBeforeItsWindow) {
