@@ -180,6 +180,8 @@ TEST_F(CompareTest, BadCompareFilesExit2NamingTheKeyAndWriteNothing) {
       // The names of what compare writes itself (DIR/heldout/, DIR/figures/) are not controller folders.
       {[](json& j) { j["controllers"][1]["name"] = "heldout"; }, {"controllers.1.name", "reserved"}},
       {[](json& j) { j["controllers"][0]["name"] = "figures"; }, {"controllers.0.name", "reserved"}},
+      // The claims read the controllers named binn_ntsm, ntsm, smc, nftsm as the paper's laws.
+      {[](json& j) { j["controllers"][1]["name"] = "nftsm"; }, {"controllers.1.name", "the claims read"}},
       {[](json& j) { j["controllers"][0]["name"] = std::string(300, 'a'); },
        {"controllers.0.name", "at most 64 characters (got 300"}},
   };

@@ -173,6 +173,11 @@ CompareSpec compare_from_json(const json& j, const std::string& base_dir, std::o
     cr("name", c.name);
     check_name(c.name, path);
     if (!names.insert(c.name).second) fail_key(path, "name", "duplicate controller name \"" + c.name + "\"");
+    // The claims C1-C9 read the controllers by these names as the paper's laws.
+    for (const char* claim_name : {"binn_ntsm", "ntsm", "smc", "nftsm"})
+      if (c.name == claim_name && c.type != claim_name)
+        fail_key(path, "name", "\"" + c.name + "\" is the name the claims read as the paper's " + c.name +
+                                   ": a controller of type \"" + c.type + "\" may not take it");
     c.fixed = json::object();
     if (const json* f = cr.find("controller")) {
       if (!f->is_object()) fail_key(path, "controller", "must be an object of fixed controller keys");

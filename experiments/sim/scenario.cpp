@@ -114,6 +114,39 @@ void check_actuator_lag(const VesselParams& v, const SimulationParams& sim) {
              "must be 0 (no lag) or at least simulation.dt (got " + format_number(v.actuator_time_constant) +
                  ", dt " + format_number(sim.dt) + ")");
 }
+// Sensor noise drawn faster than the integration step is not seen by the loop,
+// and its sample index t / T_s must stay an exact integer count.
+void check_sensor_period(const SensorParams& p, const SimulationParams& sim) {
+  if (p.sample_period && *p.sample_period < sim.dt)
+    fail_key("sensors", "sample_period",
+             "must be at least simulation.dt (got " + format_number(*p.sample_period) + ", dt " + format_number(sim.dt) +
+                 ")");
+}
+
+// A rate limit without a lag acts through a lag of one integration step
+// (plants/actuator.hpp), which only rk4 has; under dp5 it would depend on the
+// initial step simulation.dt.
+void check_rate_limit_integrator(const VesselParams& v, const SimulationParams& sim) {
+  if ((v.tau_u_rate_max > 0 || v.tau_r_rate_max > 0) && v.actuator_time_constant == 0 && sim.integrator != "rk4")
+    fail_key("vessel", "actuator_time_constant",
+             "must be > 0 with a rate limit under integrator \"" + sim.integrator +
+                 "\" (a rate limit alone acts through one rk4 step)");
+}
+
+// A reference whose position or derivatives overflow (extreme sizes, speeds
+// or periods) is bad input, not a divergence of the controller at t = 0.
+void check_reference_finite(const Reference& ref, double t_final) {
+  constexpr int kPoints = 256;
+  for (int k = 0; k <= kPoints; ++k) {
+    const double t = t_final * k / kPoints;
+    const RefPoint p = ref.eval(t);
+    const double v[] = {p.xd, p.yd, p.xd1, p.yd1, p.xd2, p.yd2, p.xd3, p.yd3};
+    for (double x : v)
+      if (!std::isfinite(x))
+        throw InputError("reference: its position or a derivative is not finite at t = " + format_number(t) +
+                         " s (sizes, speeds or periods out of range)");
+  }
+}
 }  // namespace
 
 Scenario build_scenario(const json& j) {
@@ -158,6 +191,9 @@ Scenario build_scenario(const json& j) {
   s.current = std::make_shared<const Current>(read_current(section(j, "current", empty), "current"), s.sim.seed,
                                               s.sim.t_final);
   s.sensors = read_params<SensorParams>(section(j, "sensors", empty), "sensors", false);
+  check_sensor_period(s.sensors, s.sim);
+  check_rate_limit_integrator(s.nominal, s.sim);
+  check_reference_finite(*s.reference, s.sim.t_final);
   if (s.sensors.on() && s.sim.integrator != "rk4")  // dp5's error control would shrink its step to every jump
     fail_key("simulation", "integrator", "must be \"rk4\" with sensor noise, which jumps every sample period (got \"" +
                                              s.sim.integrator + "\")");
