@@ -5,18 +5,12 @@
 #include <string>
 
 #include "experiments/sim/scenario.hpp"
+#include "test_util.hpp"
 
 namespace usv {
 namespace {
 
-std::string error_building(const json& j) {
-  try {
-    build_scenario(j);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_building;
 
 json short_straight() {
   json j = paper_scenario_json("paper_straight");

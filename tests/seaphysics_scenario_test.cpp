@@ -7,20 +7,14 @@
 
 #include "cli_fixture.hpp"
 #include "experiments/sim/scenario.hpp"
+#include "test_util.hpp"
 #include "experiments/sweep/sweep.hpp"
 #include "test_paths.hpp"
 
 namespace usv {
 namespace {
 
-std::string error_building(const json& j) {
-  try {
-    build_scenario(j);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_building;
 
 TEST(SeaPhysicsScenario, DefaultsAreOffAndResolvedSectionsRebuildTheSameScenario) {
   const Scenario d = build_scenario(json::object());

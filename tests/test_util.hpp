@@ -84,4 +84,14 @@ inline std::string without_wall(const std::string& csv) {
 // Fixed seeds only: tests are reproducible.
 inline std::mt19937_64 rng(std::uint64_t seed) { return std::mt19937_64(seed); }
 
+// build_scenario's InputError message for `j`, or "" when it builds.
+inline std::string error_building(const json& j) {
+  try {
+    build_scenario(j);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace usv::test
