@@ -7,7 +7,7 @@
 //
 // experiments/ is split into rooms, layered the same way among themselves:
 //
-//   {sim, io, exec} < {run, sweep} < {montecarlo, tune, reproduce} < compare
+//   {sim, io, exec} < {run, sweep} < {montecarlo, tune, reproduce} < compare < benchmark
 //
 // sim is the simulation kernel (scenario, closed loop, run loop): it needs
 // nothing of experiments/ and nothing above the plug-in folders and analysis.
@@ -58,6 +58,7 @@ const std::map<std::string, int>& levels() {
       {"experiments/tune", 42},
       {"experiments/reproduce", 42},
       {"experiments/compare", 43},
+      {"experiments/benchmark", 44},
       {"benchmarks", 50},
       {"cli", 60},
   };
