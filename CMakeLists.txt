@@ -93,20 +93,25 @@ if(USVBENCH_PCH)
   target_precompile_headers(usvbench_bench_states REUSE_FROM usvbench_core)
 endif()
 
-# The command line: cli/main.cpp (main, dispatch, exit codes) and one cli/commands_*.cpp
-# per group of subcommands; usvbench and usvbench-mpi both compile all of them.
+# The command line: library usvbench_cli (cli/entry.cpp: usv::cli::run, dispatch,
+# exit codes; one cli/commands_*.cpp per group of subcommands), shared by usvbench
+# (cli/main.cpp) and usvbench-mpi, so CLI11's templates are compiled once.
 file(GLOB USV_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
-add_executable(usvbench ${USV_CLI_SOURCES})
-target_link_libraries(usvbench PRIVATE usvbench_core CLI11::CLI11)
-target_compile_options(usvbench PRIVATE ${USV_WARNINGS})
+list(REMOVE_ITEM USV_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+add_library(usvbench_cli STATIC ${USV_CLI_SOURCES})
+target_link_libraries(usvbench_cli PUBLIC usvbench_core PRIVATE CLI11::CLI11)
+target_compile_options(usvbench_cli PRIVATE ${USV_WARNINGS})
 if(USVBENCH_PCH)
-  target_precompile_headers(usvbench PRIVATE ${USV_PCH_HEADERS} <CLI/CLI.hpp>)
+  target_precompile_headers(usvbench_cli PRIVATE ${USV_PCH_HEADERS} <CLI/CLI.hpp>)
 endif()
 if(USVBENCH_BUILD_BENCHMARKS)
   # `usvbench bench` runs the benchmark family in-process (benchmarks/bench_runner.*).
-  target_link_libraries(usvbench PRIVATE usvbench_bench benchmark::benchmark)
-  target_compile_definitions(usvbench PRIVATE USVBENCH_HAVE_BENCHMARKS=1)
+  target_link_libraries(usvbench_cli PUBLIC usvbench_bench benchmark::benchmark)
+  target_compile_definitions(usvbench_cli PRIVATE USVBENCH_HAVE_BENCHMARKS=1)
 endif()
+add_executable(usvbench cli/main.cpp)
+target_link_libraries(usvbench PRIVATE usvbench_cli)
+target_compile_options(usvbench PRIVATE ${USV_WARNINGS})
 
 # usvbench-mpi: the same commands with Monte Carlo and tuning spread over the
 # ranks of an MPI job (experiments/exec/mpi/). Built when MPI is found; the plain
@@ -119,13 +124,9 @@ if(MPI_CXX_FOUND)
   add_library(usvbench_mpi STATIC experiments/exec/mpi/mpi_distributor.cpp experiments/exec/mpi/mpi_setup_check.cpp)
   target_link_libraries(usvbench_mpi PUBLIC usvbench_core MPI::MPI_CXX)
   target_compile_options(usvbench_mpi PRIVATE ${USV_WARNINGS})
-  add_executable(usvbench-mpi ${USV_CLI_SOURCES} experiments/exec/mpi/mpi_main.cpp)
-  target_compile_definitions(usvbench-mpi PRIVATE USVBENCH_CLI_MAIN=run_cli)
-  target_link_libraries(usvbench-mpi PRIVATE usvbench_mpi CLI11::CLI11)
+  add_executable(usvbench-mpi experiments/exec/mpi/mpi_main.cpp)
+  target_link_libraries(usvbench-mpi PRIVATE usvbench_cli usvbench_mpi)
   target_compile_options(usvbench-mpi PRIVATE ${USV_WARNINGS})
-  if(USVBENCH_PCH)
-    target_precompile_headers(usvbench-mpi PRIVATE ${USV_PCH_HEADERS} <CLI/CLI.hpp>)
-  endif()
 elseif(USVBENCH_MPI)
   message(STATUS "MPI not found: usvbench-mpi is not built (apt-get install -y libopenmpi-dev openmpi-bin)")
 endif()

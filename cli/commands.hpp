@@ -1,4 +1,4 @@
-// The usvbench subcommands (cli/main.cpp registers them and maps errors to exit codes).
+// The usvbench subcommands (cli/entry.cpp registers them and maps errors to exit codes).
 // Each setup_*(app, ...) adds one subcommand with its options to `app` and returns
 // the Command that holds the option values; after app.parse(), main() calls run()
 // on the one command whose subcommand was parsed. Registration order is the order

@@ -1,5 +1,5 @@
-// main() of usvbench-mpi: the usvbench command line (cli/*.cpp, cli/main.cpp compiled
-// with its entry point renamed run_cli) inside an MPI job.
+// main() of usvbench-mpi: the usvbench command line (usv::cli::run, cli/entry.hpp)
+// inside an MPI job.
 //  * montecarlo, tune and compare spread their tasks over the ranks
 //    (MpiDistributor); rank 0 alone writes files and prints. Before anything
 //    is written every rank checks that every rank has the same set-up
@@ -30,7 +30,9 @@
 
 #include "experiments/exec/mpi/mpi_distributor.hpp"
 
-int run_cli(int argc, char** argv);
+namespace usv::cli {
+int run(int argc, char** argv);  // cli/entry.hpp (cli/ is above this folder)
+}
 
 namespace {
 
@@ -125,7 +127,7 @@ int main(int argc, char** argv) {
           ::close(null);
         }
       });
-    rc = run_cli(argc, argv);
+    rc = usv::cli::run(argc, argv);
     usv::install_task_distributor(nullptr);
     if (distributed && !d.setup_checked()) {
       std::fflush(stderr);
