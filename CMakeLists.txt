@@ -36,6 +36,35 @@ if(USVBENCH_BUILD_BENCHMARKS)
 endif()
 find_package(Python3 COMPONENTS Interpreter)
 
+# The Python module (python/, docs/python.md) for Debian's /usr/bin/python3: on when pybind11 is
+# found. Not with the sanitisers: a Python host process would need libasan preloaded
+# (docs/building.md). The module links the static libraries into a shared object, so they are
+# position-independent code then; -fno-semantic-interposition lets the compiler inline and call
+# their functions directly as in the executables' -fPIE code.
+set(USV_PYTHON_DEFAULT OFF)
+if(NOT USVBENCH_SANITIZE AND NOT USVBENCH_FUZZ AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter of the Python module")
+  find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+  if(Python_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    set(USV_PYTHON_DEFAULT ON)
+  endif()
+endif()
+option(USVBENCH_PYTHON "Build the Python module usvbench (pybind11, /usr/bin/python3)" ${USV_PYTHON_DEFAULT})
+if(USVBENCH_PYTHON)
+  if(USVBENCH_SANITIZE OR USVBENCH_FUZZ)
+    message(FATAL_ERROR "USVBENCH_PYTHON=ON does not go with USVBENCH_SANITIZE or USVBENCH_FUZZ (docs/building.md)")
+  endif()
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "USVBENCH_PYTHON=ON needs pybind11 and the headers of /usr/bin/python3: "
+                        "apt-get install -y pybind11-dev python3-pybind11 python3-dev")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 set(USV_WARNINGS -Wall -Wextra -Wpedantic)
 if(USVBENCH_PCH)
   list(APPEND USV_WARNINGS -Winvalid-pch)  # a precompiled header that cannot be used says so
@@ -143,6 +172,9 @@ if(USVBENCH_BUILD_BENCHMARKS)
 endif()
 if(USVBENCH_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(USVBENCH_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # Install rules, the exported CMake package and the Debian packages.

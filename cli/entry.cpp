@@ -20,7 +20,16 @@
 
 using namespace usv::cli;
 
-int usv::cli::run(int argc, char** argv) {
+int usv::cli::run(int argc, char** argv) { return run(argc, argv, nullptr); }
+
+int usv::cli::run(int argc, char** argv, std::string* message) {
+  // A failure's line: on stderr as "usvbench: <prefix><text><suffix>", or its text into *message.
+  const auto report = [message](const char* prefix, const std::string& text, const char* suffix = "") {
+    if (message)
+      *message = text;
+    else
+      std::fprintf(stderr, "usvbench: %s%s%s\n", prefix, text.c_str(), suffix);
+  };
   CLI::App app{"usvbench: trajectory-tracking control of underactuated surface vessels"};
   app.require_subcommand(1);
   app.set_version_flag("--version", kVersion);
@@ -43,7 +52,7 @@ int usv::cli::run(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::fprintf(stderr, "usvbench: error: %s\nRun with --help for more information.\n", capped(e.what()).c_str());
+    report("error: ", capped(e.what()), "\nRun with --help for more information.");
     return kExitBadInput;
   }
 
@@ -54,23 +63,23 @@ int usv::cli::run(int argc, char** argv) {
     for (const auto& c : commands)  // exactly one subcommand is parsed (require_subcommand(1))
       if (c->parsed()) return c->run();
   } catch (const usv::Interrupted& e) {
-    std::fprintf(stderr, "usvbench: %s; temporaries removed\n", e.what());
+    report("", e.what(), "; temporaries removed");
     return e.exit_code();
   } catch (const usv::OutputFolderBusy& e) {
-    std::fprintf(stderr, "usvbench: error: %s\n", e.what());
+    report("error: ", e.what());
     return kExitBusy;
   } catch (const usv::InputError& e) {
-    std::fprintf(stderr, "usvbench: error: %s\n", capped(e.what()).c_str());
+    report("error: ", capped(e.what()));
     return kExitBadInput;
   } catch (const usv::IoError& e) {
-    std::fprintf(stderr, "usvbench: I/O error: %s\n", usv::printable(e.what()).c_str());
+    report("I/O error: ", usv::printable(e.what()));
     return kExitIo;
   } catch (const std::exception& e) {
     if (const int sig = usv::interrupt_signal()) {  // a worker stopped on the signal and reported it as a failure
-      std::fprintf(stderr, "usvbench: interrupted (%s)\n", usv::printable(e.what()).c_str());
+      report("interrupted (", usv::printable(e.what()), ")");
       return 128 + sig;
     }
-    std::fprintf(stderr, "usvbench: failure: %s\n", usv::printable(e.what()).c_str());
+    report("failure: ", usv::printable(e.what()));
     return kExitFailure;
   }
   return kExitFailure;

@@ -123,12 +123,14 @@ void unregister_temporary(int slot) {
   if (slot >= 0 && slot < kSlots) g_state[slot].store(0, std::memory_order_release);
 }
 
-namespace test_hooks {
-void reset_interrupt() {
+void clear_interrupt() {
   ::alarm(0);
   g_first_ns.store(0);
   g_signal.store(0);
 }
+
+namespace test_hooks {
+void reset_interrupt() { clear_interrupt(); }
 }  // namespace test_hooks
 
 }  // namespace usv

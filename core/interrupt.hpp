@@ -36,6 +36,9 @@ bool interrupted();
 int interrupt_signal();
 // Throws Interrupted if a signal arrived.
 void throw_if_interrupted();
+// Clears the flag and cancels the pending forced exit: for a host process that
+// goes on after an interrupted run (the Python module, python/host_signals.cpp).
+void clear_interrupt();
 
 // Files (and empty folders) the forced exit removes. register_temporary returns a slot (or -1 when
 // the fixed table is full; the normal unwinding still removes the file).

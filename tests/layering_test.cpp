@@ -1,9 +1,10 @@
 // The folder layering (docs/architecture.md):
 //
 //   core/kernels < core < {plants, references, disturbances, integrators}
-//        < {controllers, observers} < analysis < experiments < benchmarks < cli
-//   (core/kernels: the hot path's numerical kernels; cli is the top: `usvbench
-//   bench` runs the benchmark family through benchmarks/bench_runner.hpp)
+//        < {controllers, observers} < analysis < experiments < benchmarks < cli < python
+//   (core/kernels: the hot path's numerical kernels; `usvbench bench` runs the
+//   benchmark family through benchmarks/bench_runner.hpp; python/ is the Python
+//   module, which calls the command line in-process)
 //
 // experiments/ is split into rooms, layered the same way among themselves:
 //
@@ -61,6 +62,7 @@ const std::map<std::string, int>& levels() {
       {"experiments/benchmark", 44},
       {"benchmarks", 50},
       {"cli", 60},
+      {"python", 70},
   };
   return l;
 }
@@ -225,6 +227,8 @@ TEST(LayeringRule, TestsAndFuzzAreAboveEverything) {
   EXPECT_EQ(check_includes("experiments/run/run.cpp", {"tests/test_util.hpp"}).size(), 1u);
   EXPECT_EQ(check_includes("cli/main.cpp", {"fuzz/entry_points.hpp"}).size(), 1u);
   EXPECT_TRUE(check_includes("tests/x_test.cpp", {"cli/anything.hpp", "fuzz/entry_points.hpp"}).empty());
+  EXPECT_TRUE(check_includes("python/module.cpp", {"cli/entry.hpp", "experiments/run/run.hpp"}).empty());
+  EXPECT_EQ(check_includes("cli/entry.cpp", {"python/host_signals.hpp"}).size(), 1u);
 }
 
 TEST(LayeringRule, QuotedIncludesAreParsed) {

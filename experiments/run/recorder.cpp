@@ -57,21 +57,28 @@ void put(std::string& out, double v) {
 }
 }  // namespace
 
-void CsvRecorder::on_sample(const Sample& s) {
-  // The run loop calls every sink at each output sample: stop here on SIGINT/SIGTERM.
-  throw_if_interrupted();
-  line_.clear();
+void CsvRecorder::row_values(const Sample& s, std::size_t n_extra, double* out) {
   const double xe = s.x.eta[0] - s.ref.xd, ye = s.x.eta[1] - s.ref.yd;
   const double vals[] = {s.t, s.x.eta[0], s.x.eta[1], s.x.eta[2], s.x.nu[0], s.x.nu[1], s.x.nu[2], s.ref.xd,
                          s.ref.yd, s.tau[0], s.tau[2], s.tau_d[0], s.tau_d[1], s.tau_d[2], s.tau_d_hat[0],
                          s.tau_d_hat[1], s.tau_d_hat[2], s.diag.s1, s.diag.s2, std::sqrt(xe * xe + ye * ye),
                          s.diag.ue, s.diag.ve, s.diag.alpha_u, s.diag.alpha_v, s.tau_cmd[0], s.tau_cmd[2],
                          s.diag.b_guarded ? 1.0 : 0.0};
-  for (double v : vals) put(line_, v);
+  std::size_t k = 0;
+  for (double v : vals) out[k++] = v;
   const double nan = std::nan("");
-  for (int i = 0; i < 3; ++i) put(line_, s.has_state_estimate ? s.eta_hat[i] : nan);
-  for (int i = 0; i < 3; ++i) put(line_, s.has_state_estimate ? s.nu_hat[i] : nan);
-  for (std::size_t i = 0; i < n_extra_; ++i) put(line_, s.diag.extra[i]);
+  for (int i = 0; i < 3; ++i) out[k++] = s.has_state_estimate ? s.eta_hat[i] : nan;
+  for (int i = 0; i < 3; ++i) out[k++] = s.has_state_estimate ? s.nu_hat[i] : nan;
+  for (std::size_t i = 0; i < n_extra; ++i) out[k++] = s.diag.extra[i];
+}
+
+void CsvRecorder::on_sample(const Sample& s) {
+  // The run loop calls every sink at each output sample: stop here on SIGINT/SIGTERM.
+  throw_if_interrupted();
+  line_.clear();
+  double vals[kFixedColumns + ControlDiagnostics::kMaxExtra];
+  row_values(s, n_extra_, vals);
+  for (std::size_t i = 0; i < kFixedColumns + n_extra_; ++i) put(line_, vals[i]);
   line_ += '\n';
   write_all(f_, line_, path_);
 }

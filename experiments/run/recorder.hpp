@@ -25,6 +25,10 @@ class CsvRecorder final : public SampleSink {
   void close();  // flush, fsync, close: checked
   static const char* header();  // the columns every trajectory has
   static std::string header(const std::vector<std::string>& extra_names);
+  // The values of one row, in the order of header(extra_names): kFixedColumns
+  // and then n_extra (<= ControlDiagnostics::kMaxExtra) into out.
+  static constexpr std::size_t kFixedColumns = 33;
+  static void row_values(const Sample& s, std::size_t n_extra, double* out);
 
  private:
   std::FILE* f_ = nullptr;

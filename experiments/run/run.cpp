@@ -85,10 +85,15 @@ RunOutcome run_to_dir(const json& scenario_json, const std::string& out_dir, con
   return r;
 }
 
-RunOutcome run_in_memory(const Scenario& s) {
+RunOutcome run_in_memory(const Scenario& s, SampleSink* also) {
   RunOutcome r;
   MetricsAccumulator metrics = make_metrics(s);
-  r.status = run_simulation(s, metrics);
+  if (also) {
+    SinkFanout both({also, &metrics});
+    r.status = run_simulation(s, both);
+  } else {
+    r.status = run_simulation(s, metrics);
+  }
   r.metrics = metrics.result(r.status);
   r.metrics_json = metrics_json(r.metrics, r.status, s.metrics.settling_band, s.metrics.velocity_band);
   r.resolved_scenario = s.resolved();

@@ -41,7 +41,8 @@ void check_output_size(const Scenario& s, const std::string& out_dir);
 // created), then runs it and commits all files at once.
 RunOutcome run_to_dir(const json& scenario_json, const std::string& out_dir, const RunOptions& opt = {});
 
-// Runs without writing anything; metrics only.
-RunOutcome run_in_memory(const Scenario& s);
+// Runs without writing anything; metrics only, and the samples to `also` when
+// given (the Python module's in-memory trajectory).
+RunOutcome run_in_memory(const Scenario& s, SampleSink* also = nullptr);
 
 }  // namespace usv

@@ -1,0 +1,94 @@
+#include "python/py_controller.hpp"
+
+#include <utility>
+
+#include "core/types.hpp"
+
+namespace py = pybind11;
+
+namespace usv::python {
+
+namespace {
+py::tuple state_tuple(const VesselState& x) {
+  return py::make_tuple(x.eta[0], x.eta[1], x.eta[2], x.nu[0], x.nu[1], x.nu[2]);
+}
+py::tuple ref_tuple(const RefPoint& r) {
+  return py::make_tuple(r.xd, r.yd, r.xd1, r.yd1, r.xd2, r.yd2, r.xd3, r.yd3);
+}
+// n floats from a Python sequence into out; ValueError naming `what` otherwise.
+void read_floats(const py::handle& seq, int n, double* out, const char* what) {
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(seq);
+  if (static_cast<int>(py::len(s)) != n)
+    throw py::value_error(std::string(what) + ": expected " + std::to_string(n) + " values (state_size), got " +
+                          std::to_string(py::len(s)));
+  for (int i = 0; i < n; ++i) out[i] = s[static_cast<std::size_t>(i)].cast<double>();
+}
+void read_diagnostics(const py::handle& h, ControlDiagnostics& diag) {
+  if (!py::isinstance<py::dict>(h)) throw py::type_error("controller.compute: the 4th value must be a dict of diagnostics");
+  for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(h)) {
+    const std::string key = py::str(k);
+    const double value = v.cast<double>();
+    if (key == "s1") diag.s1 = value;
+    else if (key == "s2") diag.s2 = value;
+    else if (key == "ue") diag.ue = value;
+    else if (key == "ve") diag.ve = value;
+    else if (key == "alpha_u") diag.alpha_u = value;
+    else if (key == "alpha_v") diag.alpha_v = value;
+    else
+      throw py::value_error("controller.compute: unknown diagnostic \"" + key +
+                            "\" (known: s1, s2, ue, ve, alpha_u, alpha_v)");
+  }
+}
+}  // namespace
+
+PyController::PyController(py::object obj, const VirtualLawParams& guidance)
+    : obj_(std::move(obj)), gains_(guidance) {
+  class_name_ = py::str(py::type::of(obj_).attr("__qualname__"));
+  if (!py::hasattr(obj_, "compute")) throw py::type_error("controller: " + class_name_ + " has no method compute");
+  compute_ = obj_.attr("compute");
+  py::object n = py::hasattr(obj_, "state_size") ? obj_.attr("state_size") : py::int_(0);
+  if (PyCallable_Check(n.ptr())) n = n();
+  n_ = n.cast<int>();
+  if (n_ < 0 || n_ > kMaxStateSize)
+    throw py::value_error("controller.state_size: must be in 0.." + std::to_string(kMaxStateSize) + " (got " +
+                          std::to_string(n_) + ")");
+  if (py::hasattr(obj_, "init_state")) init_ = obj_.attr("init_state");
+  else if (n_ > 0) throw py::type_error("controller: " + class_name_ + " has states but no method init_state");
+}
+
+PyController::~PyController() {
+  py::gil_scoped_acquire gil;  // the references are dropped with the GIL held
+  init_ = py::object();
+  compute_ = py::object();
+  obj_ = py::object();
+}
+
+void PyController::init_state(const VesselState& x0, const RefPoint& ref0, double* xc) const {
+  if (!init_) return;
+  py::gil_scoped_acquire gil;
+  const py::object r = init_(state_tuple(x0), ref_tuple(ref0));
+  if (n_ > 0) read_floats(r, n_, xc, "controller.init_state");
+}
+
+Vec3 PyController::compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
+                           const double* xc, double* xc_dot, ControlDiagnostics& diag) const {
+  py::gil_scoped_acquire gil;
+  py::tuple xs(n_);
+  for (int i = 0; i < n_; ++i) xs[static_cast<std::size_t>(i)] = py::float_(xc[i]);
+  const py::tuple dh = py::make_tuple(d_hat.tau_d_hat[0], d_hat.tau_d_hat[1], d_hat.tau_d_hat[2]);
+  const py::object r = compute_(t, state_tuple(x), ref_tuple(ref), dh, xs);
+  if (!py::isinstance<py::sequence>(r) || py::len(r) < 2 || py::len(r) > 4 || (n_ > 0 && py::len(r) < 3))
+    throw py::value_error("controller.compute: must return (tau_u, tau_r" +
+                          std::string(n_ > 0 ? ", xc_dot" : "[, xc_dot") + "[, diagnostics]]" +
+                          (n_ > 0 ? "" : "]") + ")");
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(r);
+  const double tau_u = s[0].cast<double>(), tau_r = s[1].cast<double>();
+  if (py::len(s) >= 3) read_floats(s[2], n_, xc_dot, "controller.compute: xc_dot");
+  diag = ControlDiagnostics{};
+  if (py::len(s) == 4) read_diagnostics(s[3], diag);
+  return Vec3(tau_u, 0.0, tau_r);
+}
+
+json PyController::to_json() const { return json{{"type", "python"}, {"class", class_name_}}; }
+
+}  // namespace usv::python

@@ -1,0 +1,46 @@
+// A controller written in Python, run by the C++ run loop (usvbench.simulate(...,
+// controller=obj), docs/python.md). The object has
+//   state_size                       an int (attribute or method): its own states
+//   init_state(x, ref)               -> state_size floats (optional when 0)
+//   compute(t, x, ref, d_hat, xc)    -> (tau_u, tau_r[, xc_dot[, diagnostics]])
+// with x = (x, y, psi, u, v, r) the measured state, ref = (xd, yd, xd1, yd1,
+// xd2, yd2, xd3, yd3), d_hat = (tau_du, tau_dv, tau_dr) the observer's
+// estimate, xc and xc_dot tuples/sequences of state_size floats and diagnostics
+// a dict with any of s1, s2, ue, ve, alpha_u, alpha_v (the trajectory columns;
+// 0 when not given). Every call takes the GIL, so one run at a time uses it,
+// single-threaded; a Python exception unwinds the run and reaches the caller.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <string>
+#include <vector>
+
+#include "controllers/controller.hpp"
+
+namespace usv::python {
+
+class PyController final : public Controller {
+ public:
+  // Reads state_size and the methods (GIL held); TypeError/ValueError on a
+  // missing method or a state_size out of 0..kMaxStateSize.
+  PyController(pybind11::object obj, const VirtualLawParams& guidance);
+  ~PyController() override;
+
+  int state_size() const override { return n_; }
+  void init_state(const VesselState& x0, const RefPoint& ref0, double* xc) const override;
+  Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
+               const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
+  json to_json() const override;  // {"type": "python", "class": the class's qualified name}
+  // The scenario's guidance: a Python controller overrides none of it.
+  const VirtualLawGains& virtual_law_gains() const override { return gains_; }
+  std::vector<std::string> guidance_overrides() const override { return {}; }
+
+ private:
+  pybind11::object obj_, compute_, init_;
+  int n_ = 0;
+  std::string class_name_;
+  VirtualLawGains gains_;
+};
+
+}  // namespace usv::python
