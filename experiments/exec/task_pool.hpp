@@ -13,7 +13,11 @@
 //     the same without keeping them, for results that go straight to a file);
 //   * an exception in a task does not stop the others; after all tasks ran,
 //     the exception of the lowest failing index is rethrown (its type kept),
-//     and the failed indices have no result and no consume() call.
+//     and the failed indices have no result and no consume() call;
+//   * once SIGINT/SIGTERM arrived (core/interrupt.hpp) no further task starts,
+//     and Interrupted is thrown when the running ones have finished: otherwise
+//     every remaining task of a large sweep would start only to stop at its
+//     first check, outlasting the grace period of the forced exit.
 #pragma once
 
 #include <exception>
@@ -22,6 +26,8 @@
 #include <optional>
 #include <utility>
 #include <vector>
+
+#include "core/interrupt.hpp"
 
 namespace usv {
 
@@ -48,6 +54,7 @@ void for_each_task(long n, int threads, const std::function<Result(long)>& task,
   std::vector<std::pair<long, std::exception_ptr>> errors;
   std::mutex lock;
   parallel_for_dynamic(n, threads, [&](long i) {
+    if (interrupted()) return;
     try {
       Result r = task(i);
       std::lock_guard<std::mutex> g(lock);
@@ -57,6 +64,7 @@ void for_each_task(long n, int threads, const std::function<Result(long)>& task,
       errors.emplace_back(i, std::current_exception());
     }
   });
+  throw_if_interrupted();
   if (!errors.empty()) {
     auto first = errors.front();
     for (const auto& e : errors)

@@ -57,7 +57,9 @@ def test_constant_thrust_follows_the_first_order_surge_response():
     assert np.max(np.abs(x - x_exact)) < 1e-9 * np.max(x_exact)
     assert np.all(r.trajectory["v"] == 0) and np.all(r.trajectory["r"] == 0)
     assert np.all(r.trajectory["tau_u"] == c)
-    assert ctl.calls == 4 * 5000 + 1 + 11  # four RK4 stages per step, plus the output samples' evaluations
+    # Four RK4 stages per step and one more evaluation (the output samples and the metrics
+    # reuse the stage evaluations): the derivative count of the cost measurement.
+    assert ctl.calls == 4 * 5000 + 1
     assert r.scenario["controller"] == {"type": "python", "class": "ConstantThrust"}
 
 

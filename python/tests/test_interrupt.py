@@ -70,7 +70,11 @@ def test_ctrl_c_stops_montecarlo_and_removes_the_temporaries(tmp_path):
     (tmp_path / "tmp").mkdir()
     rc, out, err = child(f"""
         sw = json.load(open(usvbench.data_path("sweeps/paper_straight_mc.json")))
-        sw["runs"] = 100000
+        sw["runs"] = 20000
+        # Short tasks: the sweep checks the flag between tasks, well within the 2 s grace on a busy machine.
+        base = json.load(open(usvbench.data_path("scenarios/paper_straight.json")))
+        base["simulation"]["t_final"] = 2
+        sw["base"] = base
         sigint_after(2.0)
         try:
             usvbench.montecarlo(sw, {str(tmp_path / "mc")!r}, threads=1, figures=False)
@@ -97,7 +101,7 @@ def test_the_gil_is_released_while_cpp_runs():
     th.start()
     try:
         usvbench.simulate(usvbench.data_path("scenarios/paper_straight.json"),
-                          set=["simulation.t_final=20", "simulation.output_interval=1"])
+                          set=["simulation.t_final=300", "simulation.output_interval=1"])
     finally:
         t1 = time.monotonic()
         done.set()
