@@ -17,7 +17,7 @@ namespace usv::python {
 
 struct PursuitGains {
   double m11 = 0, m22 = 0, m33 = 0, d11 = 0, d33 = 0;  // the nominal model
-  double kp = 0.2, ku = 0.5, ki = 0.05, kpsi = 0.8, kr = 2.0;
+  double kp = 0.5, ku = 1.0, ki = 0.05, kpsi = 1.5, kr = 3.0;
 };
 
 class PursuitLaw final : public Controller {

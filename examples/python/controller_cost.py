@@ -54,7 +54,7 @@ def main(argv=None):
     ap.add_argument("--out", help="JSON file to write (else stdout)")
     a = ap.parse_args(argv)
     scenario = usvbench.data_path("scenarios/paper_straight.json")
-    sets = [f"simulation.t_final={a.t_final!r}", "simulation.output_interval=1"]
+    sets = [f"simulation.t_final={a.t_final!r}", f"simulation.output_interval={min(1.0, a.t_final)!r}"]
     vessel = usvbench.simulate(scenario, set=["simulation.t_final=0.01"]).scenario["vessel"]
     counter = Counting()
     usvbench.simulate(scenario, set=sets, controller=counter)

@@ -28,7 +28,7 @@ class PursuitController:
 
     state_size = 1
 
-    def __init__(self, vessel, kp=0.2, ku=0.5, ki=0.05, kpsi=0.8, kr=2.0):
+    def __init__(self, vessel, kp=0.5, ku=1.0, ki=0.05, kpsi=1.5, kr=3.0):
         self.m11, self.m22, self.m33 = (float(vessel[k]) for k in ("m11", "m22", "m33"))
         self.d11, self.d33 = float(vessel["d11"]), float(vessel["d33"])
         self.kp, self.ku, self.ki, self.kpsi, self.kr = kp, ku, ki, kpsi, kr

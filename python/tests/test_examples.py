@@ -25,16 +25,16 @@ def load_example(name):
 def test_the_python_law_and_its_cpp_twin_give_the_same_run():
     proto = load_example("prototype_controller")
     path = usvbench.data_path("scenarios/paper_straight.json")
-    sets = ["simulation.t_final=10", "simulation.output_interval=0.1"]
+    sets = ["simulation.t_final=20", "simulation.output_interval=0.1"]
     vessel = usvbench.simulate(path, set=["simulation.t_final=0.01"]).scenario["vessel"]
     py = usvbench.simulate(path, set=sets, controller=proto.PursuitController(vessel))
     cpp = usvbench.simulate(path, set=sets, controller=usvbench.pursuit_law_cpp(vessel))
     for col in ("x", "y", "psi", "u", "v", "r", "tau_u", "tau_r", "ue"):
         a, b = py.trajectory[col], cpp.trajectory[col]
-        assert np.allclose(a, b, rtol=1e-12, atol=1e-9 * max(1.0, np.max(np.abs(b)))), col
-    assert py.metrics["iae"] == cpp.metrics["iae"] or abs(py.metrics["iae"] / cpp.metrics["iae"] - 1) < 1e-12
+        assert np.array_equal(a, b), col  # the same operations in the same order: the same bits
+    assert py.metrics["iae"] == cpp.metrics["iae"]
     assert cpp.scenario["controller"]["type"] == "pursuit_cpp"
-    assert py.trajectory["e_p"][-1] < 1.0  # the prototype tracks the straight line
+    assert np.max(py.trajectory["e_p"][py.trajectory["t"] >= 15]) < 1.0  # it tracks the line after a transient
 
 
 def test_the_prototype_example_writes_its_figure(tmp_path):

@@ -90,7 +90,7 @@ def simulate(scenario, set=None, controller=None):
     return SimulationResult(json.loads(metrics), json.loads(resolved), dict(cols), status)
 
 
-def pursuit_law_cpp(vessel, kp=0.2, ku=0.5, ki=0.05, kpsi=0.8, kr=2.0):
+def pursuit_law_cpp(vessel, kp=0.5, ku=1.0, ki=0.05, kpsi=1.5, kr=3.0):
     """The pursuit law of examples/python/prototype_controller.py in C++ (python/pursuit_law.hpp),
     for simulate(..., controller=...): the same law in both languages, to measure what a
     controller written in Python costs (docs/python.md). vessel: the nominal model (m11, m22,

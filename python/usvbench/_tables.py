@@ -13,11 +13,13 @@ except ImportError:  # pandas is optional
 
 
 def _column(values):
-    """A column's values as int64, else float64 (empty cells NaN), else str."""
-    try:
-        return np.array([int(v) for v in values], dtype=np.int64)
-    except ValueError:
-        pass
+    """A column's values as int64, else uint64 (the 64-bit seeds), else float64 (empty cells
+    NaN), else str."""
+    for dtype in (np.int64, np.uint64):
+        try:
+            return np.array([int(v) for v in values], dtype=dtype)
+        except (ValueError, OverflowError):
+            pass
     try:
         return np.array([float(v) if v != "" else float("nan") for v in values], dtype=np.float64)
     except ValueError:
