@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -108,8 +109,10 @@ py::tuple simulate(const std::string& source, bool is_path, const std::vector<st
   return result;
 }
 
-// The command line in this process: (exit code, message of a failure).
+// The command line in this process: (exit code, message of a failure). One
+// at a time: a command sets process-wide state (the progress mode).
 py::tuple run_cli(const std::vector<std::string>& args) {
+  static std::mutex one_command;
   int rc = 0;
   std::string message;
   guarded([&](HostSignals&) {
@@ -119,6 +122,7 @@ py::tuple run_cli(const std::vector<std::string>& args) {
     for (auto& s : a) argv.push_back(s.data());
     argv.push_back(nullptr);
     py::gil_scoped_release nogil;
+    const std::lock_guard<std::mutex> lock(one_command);
     rc = cli::run(static_cast<int>(a.size()), argv.data(), &message);
     std::fflush(stdout);
     std::fflush(stderr);
