@@ -51,6 +51,32 @@ def test_ctrl_c_stops_simulate_with_keyboard_interrupt_and_restores_the_handlers
     assert float(out.split("after")[1].split()[0]) < 10  # the run loop checks every 256 steps
 
 
+TERM_AFTER_1S = """
+    def term():
+        time.sleep(1.0)
+        os.kill(os.getpid(), signal.SIGTERM)
+    threading.Thread(target=term, daemon=True).start()
+"""
+
+
+def test_sigterm_stops_the_run_then_gets_pythons_action():
+    # Python's default for SIGTERM: the process ends by the signal, once the run has stopped.
+    rc, out, err = child(textwrap.dedent(TERM_AFTER_1S) + textwrap.dedent("""
+        usvbench.simulate(path, set=LONG)
+        print("not reached")
+    """))
+    assert rc == -15 and "not reached" not in out, (rc, out, err)
+    # A handler of the program's own gets it instead.
+    rc, out, err = child(textwrap.dedent(TERM_AFTER_1S) + textwrap.dedent("""
+        signal.signal(signal.SIGTERM, lambda s, f: sys.exit(7))
+        try:
+            usvbench.simulate(path, set=LONG)
+        finally:
+            print("unwound", flush=True)
+    """))
+    assert rc == 7 and "unwound" in out, (rc, out, err)
+
+
 def test_ctrl_c_stops_a_python_controller_run():
     rc, out, err = child("""
         class Idle:
