@@ -1,8 +1,7 @@
 // figure8 and waypoints through the binary and the sweep machinery: `list` and
 // `defaults` show them, bad waypoint input exits 2 naming the key with nothing
-// written, `--set` and sweep variables address a waypoint coordinate by index,
-// and binn_ntsm + neso track the shipped scenarios (no divergence, a small
-// error after settling).
+// written, and `--set` and sweep variables address a waypoint coordinate by
+// index. Tracking on the shipped scenarios: tests/sea_tasks_test.cpp.
 #include <cmath>
 
 #include "cli_fixture.hpp"
@@ -78,23 +77,6 @@ TEST(ReferenceSweep, AVariableDrawsAWaypointCoordinateByIndex) {
     seen.push_back(x);
   }
   EXPECT_NE(seen[0], seen[1]);
-}
-
-// binn_ntsm + neso at the printed gains on the shipped scenarios: the run
-// finishes without divergence, the error settles into the 1 m band (and stays
-// in it: settling_time is defined) and the last quarter's RMS error is within
-// it (docs/scenario.md, "References: figure-eight and waypoints").
-TEST_F(CliTest, BinnNtsmTracksTheShippedFigure8AndWaypoints) {
-  for (const char* name : {"figure8", "waypoints"}) {
-    fs::path out;
-    const CliResult r = simulate(paper(name), {}, out);
-    ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
-    const json m = json::parse(read_text(out / "metrics.json"));
-    EXPECT_FALSE(m["diverged"].get<bool>()) << name << m.dump();
-    ASSERT_TRUE(m["settling_time"].is_number()) << name << m.dump();
-    EXPECT_LT(m["final_ep"].get<double>(), m["settling_band"].get<double>()) << name << m.dump();
-    EXPECT_LT(m["rms_ep_steady"].get<double>(), m["settling_band"].get<double>()) << name << m.dump();
-  }
 }
 
 }  // namespace
