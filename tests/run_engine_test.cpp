@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
 #include <unistd.h>
 
+#include "core/interrupt.hpp"
 #include "core/process.hpp"
 #include "experiments/montecarlo/journal.hpp"
 #include "experiments/exec/task_pool.hpp"
@@ -59,6 +61,24 @@ TEST(RunEngine, TheLowestFailingTaskIsRethrownWithItsTypeAfterTheOthersRan) {
     EXPECT_STREQ(e.what(), "task 17");
   }
   EXPECT_EQ(ran.load(), 50);
+}
+
+// Once SIGINT arrived no further task starts (a large sweep would otherwise start
+// every remaining task only to stop it at its first check), and Interrupted follows.
+TEST(RunEngine, NoTaskStartsOnceInterruptedAndInterruptedIsThrown) {
+  install_interrupt_handlers();
+  std::atomic<long> started{0};
+  std::atomic<bool> raised{false};
+  const std::function<int(long)> task = [&](long i) {
+    ++started;
+    if (i == 3 && !raised.exchange(true)) std::raise(SIGINT);  // once; the handler only sets the flag
+    return static_cast<int>(i);
+  };
+  EXPECT_THROW(run_tasks<int>(1000, 1, task), Interrupted);
+  EXPECT_EQ(started.load(), 4);  // tasks 0..3 on one thread, none after the signal
+  test_hooks::reset_interrupt();
+  EXPECT_EQ(run_tasks<int>(5, 1, task).size(), 5u);  // and a cleared flag runs everything again
+  EXPECT_EQ(started.load(), 9);
 }
 
 TEST(RunEngine, ThreadsMustBeZeroOrBetweenOneAndTheMaximum) {
