@@ -86,6 +86,47 @@ TEST_F(HeldOutTest, TuneRefusesTestScenariosEqualToTrainingScenarios) {
   EXPECT_EQ(message_of([&] { tune_from_json(j, test::source_path("")); }), "");
 }
 
+// What a run does not depend on cannot make a held-out draw new: description, the spelling of a seed, and a
+// tuned key (the tuner overwrites it with the candidate's value). Each of these test sets runs the training
+// scenarios and is refused; a test set that differs in a key that changes the run (initial.eta.0) passes.
+TEST_F(HeldOutTest, TuneRefusesTestSetsThatDifferFromTrainingOnlyInWhatCannotChangeTheRun) {
+  const std::string src = test::source_path("");
+  json j = tune_file("sweeps/paper_straight_mc.json", "sweeps/paper_straight_mc.json", 4);
+  auto scenarios = [](const json& set) { return json{{"scenarios", {{{"label", "x"}, {"set", set}}}}}; };
+  const std::vector<std::pair<json, json>> same_run = {
+      {scenarios(json::object()), scenarios({{"description", "held out"}})},
+      {scenarios({{"simulation.seed", 5}}), scenarios({{"simulation.seed", "5"}})},
+      {scenarios({{"simulation.seed", 5}}), scenarios({{"simulation.seed", 5.0}})},
+      {scenarios(json::object()), scenarios({{"controller.lambda1", 12345.0}})},
+  };
+  for (std::size_t i = 0; i < same_run.size(); ++i) {
+    j["train"] = same_run[i].first;
+    j["test"] = same_run[i].second;
+    const std::string m = message_of([&] { tune_from_json(j, src); });
+    EXPECT_EQ(m.rfind("test.scenarios.0.set: ", 0), 0u) << i << ": " << m;
+  }
+  j["test"] = scenarios({{"description", "held out"}, {"initial.eta.0", -41}});
+  EXPECT_EQ(message_of([&] { tune_from_json(j, src); }), "");
+
+  // A sweep whose only variable is a tuned key or description, with the training seed: the same runs.
+  const json tuned_var = {{"key", "controller.lambda1"}, {"distribution", "uniform"}, {"low", 1e3}, {"high", 1e4}};
+  const json descr_var = {{"key", "description"}, {"distribution", "choice"}, {"values", {"a", "b"}}};
+  const json tuned_other = {{"key", "controller.lambda1"}, {"distribution", "uniform"}, {"low", 2e3}, {"high", 3e4}};
+  const json descr_other = {{"key", "description"}, {"distribution", "choice"}, {"values", {"c", "d", "e"}}};
+  for (const auto& [var, other] : {std::pair{tuned_var, tuned_other}, std::pair{descr_var, descr_other}}) {
+    const json sweep = {{"base", test::source_path("scenarios/paper_straight.json")},
+                        {"configurations", {{{"name", "c"}}}},
+                        {"variables", {var}}};
+    j["train"] = {{"sweep", sweep}, {"seed", 3}, {"draws", 2}};
+    j["test"] = {{"sweep", sweep}, {"seed", 3}, {"draws", 2}};
+    j["test"]["sweep"]["variables"][0] = other;  // other values of the same key
+    const std::string m = message_of([&] { tune_from_json(j, src); });
+    EXPECT_EQ(m.rfind("test.seed: ", 0), 0u) << var.dump() << ": " << m;
+    j["test"]["seed"] = 4;  // other run seeds: other runs
+    EXPECT_EQ(message_of([&] { tune_from_json(j, src); }), "") << var.dump();
+  }
+}
+
 TEST_F(HeldOutTest, CompareRefusesTheCopiedTrainingSweepAsHeldOutAndExits2) {
   json j = {{"base", test::source_path("scenarios/paper_straight.json")},
             {"set", {{"simulation.t_final", 4}}},

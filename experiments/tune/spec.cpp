@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 #include <set>
-#include <unordered_map>
 
 #include "experiments/sim/scenario.hpp"
 #include "experiments/tune/spec_read.hpp"
@@ -82,51 +81,6 @@ void check_space(const TuneSpec& s) {
       std::string at = shown;
       for (std::size_t i = 0; i < np; ++i) at += (at.empty() ? "" : ", ") + s.params[i].key + " = " + format_number(pt[i]);
       check_builds(candidate_scenario(s, s.base, full), "parameters (the combination " + at + ")");
-    }
-  }
-}
-
-// Refuses a test set that shares a draw with the training set. A draw is the
-// resolved scenario it runs (base, every drawn value, simulation.seed = the run
-// seed): so the same sweep spelled as another path, an inline copy or a copied
-// file, with the same seed, is caught, and so is any partial overlap. Different
-// seeds give different run seeds (run_seed is a hash of seed and index).
-// A hash consistent with json's ==, which compares numbers by value (5 == 5.0).
-std::size_t value_hash(const json& j) {
-  std::size_t h = j.is_number() ? 7 : static_cast<std::size_t>(j.type()) + 11;  // every number one kind
-  auto mix = [&h](std::size_t v) { h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2); };
-  if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      mix(std::hash<std::string>()(it.key()));
-      mix(value_hash(it.value()));
-    }
-  } else if (j.is_array()) {
-    for (const auto& e : j) mix(value_hash(e));
-  } else if (j.is_number()) {
-    mix(std::hash<double>()(j.get<double>()));
-  } else if (j.is_string()) {
-    mix(std::hash<std::string>()(j.get<std::string>()));
-  } else if (j.is_boolean()) {
-    mix(j.get<bool>() ? 1 : 2);
-  }
-  return h;
-}
-
-void check_disjoint(const std::vector<TuneDraw>& train, const std::vector<TuneDraw>& test, bool test_is_sweep,
-                    std::uint64_t test_seed) {
-  std::unordered_multimap<std::size_t, std::size_t> by_hash;
-  for (std::size_t i = 0; i < train.size(); ++i) by_hash.emplace(value_hash(train[i].scenario), i);
-  for (std::size_t k = 0; k < test.size(); ++k) {
-    const auto range = by_hash.equal_range(value_hash(test[k].scenario));
-    for (auto it = range.first; it != range.second; ++it) {
-      if (train[it->second].scenario != test[k].scenario) continue;
-      const std::string same = "test " + test[k].label + " is training " + train[it->second].label;
-      if (test_is_sweep)
-        fail_key("test", "seed",
-                 std::to_string(test_seed) + " with these sweep variables gives the training draws (" + same +
-                     "): the held-out objective would repeat the training one; give another test.seed or sweep");
-      fail_key("test.scenarios." + std::to_string(k), "set",
-               "gives the scenario of the training set (" + same + "): the held-out objective would repeat it");
     }
   }
 }
@@ -254,7 +208,7 @@ TuneSpec tune_from_json(const json& j, const std::string& base_dir, const std::v
   s.train = read_draws(train, "train", s, base_dir, &train_sweep, &train_seed);
   if (s.train.empty()) s.train.push_back({"base", s.base});
   s.test = read_draws(rd.find("test"), "test", s, base_dir, &test_sweep, &test_seed);
-  check_disjoint(s.train, s.test, !test_sweep.empty(), test_seed);
+  check_disjoint(s, !test_sweep.empty(), test_seed);
 
   read_optimizer(rd, s);
   rd.finish();

@@ -27,6 +27,10 @@ Metric read_metric(ParamReader& r);
 // A training or test set: {scenarios: [{label, set}]} or {sweep, seed, draws} over s.base.
 std::vector<TuneDraw> read_draws(const json* j, const std::string& path, const TuneSpec& s,
                                  const std::string& base_dir, std::string* sweep_id, std::uint64_t* sweep_seed);
+// The run a draw makes (held_out.cpp): its resolved scenario without description and the tuned keys.
+json run_identity(const TuneSpec& s, const json& scenario);
+// Refuses a test draw that runs what a training draw runs (exit 2 naming test.seed or test.scenarios.K.set).
+void check_disjoint(const TuneSpec& s, bool test_is_sweep, std::uint64_t test_seed);
 // "objective" (required) into s.terms, s.constraints, the penalties.
 void read_objective(ParamReader& rd, TuneSpec& s);
 // "optimizer" (optional) into s.optimizer, with the polish and BOBYQA defaults applied.
