@@ -10,6 +10,10 @@
 //    the workers are discarded (their errors reach rank 0 through MPI).
 //  * every other subcommand (simulate, reproduce, merge, replay, ...) runs on
 //    rank 0 only.
+//  * first of all, the ranks exchange which of the two kinds they run: a rank
+//    started with another kind (montecarlo on one rank, list or --help on
+//    another) would never join the set-up check the others wait in, so every
+//    rank ends with exit 2 and rank 0 names the ranks and their commands.
 //  * at the end every rank meets the others (MPI_Ibarrier) and exits with its
 //    own code. A worker that returned 4 (stopped by --stop-after) or 128 + a
 //    signal, which rank 0 returns too once it has written its files, waits for
@@ -27,6 +31,7 @@
 #include <cstring>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "experiments/exec/mpi/mpi_distributor.hpp"
 
@@ -53,6 +58,43 @@ bool distributed_command(int argc, char** argv) {
     if (std::strcmp(argv[i], "--replay") == 0 || std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0)
       return false;
   return true;
+}
+
+// Whether every rank runs a command of this rank's kind (distributed or rank 0
+// only); a collective of every rank, before any other. On a mismatch rank 0
+// prints which rank runs what.
+bool same_kind_on_every_rank(int rank, bool distributed, int argc, char** argv) {
+  constexpr int kLen = 64;
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  // The command, and the option that keeps it on rank 0 when there is one.
+  std::string shown = argc >= 2 ? argv[1] : "(no command)";
+  for (int i = 2; i < argc && !distributed; ++i)
+    for (const char* o : {"--help", "-h", "--replay"})
+      if (std::strcmp(argv[i], o) == 0) shown += std::string(" ") + o;
+  char mine[kLen] = {};
+  std::snprintf(mine, sizeof mine, "%c%s", distributed ? 'd' : 'l', shown.c_str());
+  std::vector<char> all(static_cast<std::size_t>(kLen) * static_cast<std::size_t>(size));
+  MPI_Allgather(mine, kLen, MPI_CHAR, all.data(), kLen, MPI_CHAR, MPI_COMM_WORLD);
+  std::string differ;
+  for (int r = 1; r < size; ++r) {
+    const char* other = all.data() + static_cast<std::size_t>(r) * kLen;
+    if (other[0] == all[0]) continue;
+    if (differ.size() > 1000) {
+      differ += ", ...";
+      break;
+    }
+    differ += std::string(differ.empty() ? "" : ", ") + "rank " + std::to_string(r) + " `" + (other + 1) + "`" +
+              (other[0] == 'd' ? " (spread over the ranks)" : " (rank 0 only)");
+  }
+  if (differ.empty()) return true;
+  if (rank == 0)
+    std::fprintf(stderr,
+                 "usvbench-mpi: error: the ranks run different kinds of command: rank 0 `%s`%s, %s; montecarlo, "
+                 "tune and compare run on every rank, other commands, --help and --replay on rank 0 only: start "
+                 "every rank with the same command\n",
+                 all.data() + 1, all[0] == 'd' ? " (spread over the ranks)" : " (rank 0 only)", differ.c_str());
+  return false;
 }
 
 // The first line of `fd`'s file that starts with "usvbench" (the message of
@@ -105,6 +147,10 @@ int main(int argc, char** argv) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const bool distributed = distributed_command(argc, argv);
+  if (!same_kind_on_every_rank(rank, distributed, argc, argv)) {
+    MPI_Finalize();
+    return 2;
+  }
   int rc = 0;
   int early_stderr = -1;  // a worker's stderr until the set-up check
   if (rank != 0) {
