@@ -39,6 +39,7 @@ namespace {
 
 // Unit coordinates of no special value (not a simple fraction of the range).
 constexpr double kAwkward[] = {0.1234567891, 0.7654321987};
+constexpr int kGrid = 32;  // interior grid of a continuous range: from_unit(k / kGrid), 0 < k < kGrid
 
 // Every combination of the discrete choices (one when there are none), with the continuous parameters at
 // their start, their lows, their highs and (one at a time) at the awkward
@@ -183,17 +184,23 @@ TuneSpec tune_from_json(const json& j, const std::string& base_dir, const std::v
                std::string(has_start ? "" : "(default: the base scenario's value) ") + format_number(p.start) +
                    " is outside [" + format_number(p.low) + ", " + format_number(p.high) + "]");
     pr.finish();
-    // The bounds, the middle and two points of no special value inside the box
-    // must give valid scenarios: an integer key (p1) or a rule such as "t_final
-    // a whole multiple of dt" fails inside a range whose bounds are valid.
-    for (double u : {0.0, 1.0, 0.5, kAwkward[0], kAwkward[1]}) {
+    // The bounds, the values next to them inside the range, the middle, two
+    // points of no special value and a grid must give valid scenarios: an
+    // integer key (p1) or a rule such as "t_final a whole multiple of dt" fails
+    // inside a range whose bounds are valid, and a valid set such as "0 or at
+    // least dt" (actuator_time_constant) fails right next to a valid bound.
+    std::vector<double> probes = {p.low, p.high};
+    for (double u : {0.5, kAwkward[0], kAwkward[1]}) probes.push_back(from_unit(p, u));
+    probes.push_back(std::nextafter(p.low, p.high));
+    probes.push_back(std::nextafter(p.high, p.low));
+    for (int k = 1; k < kGrid; ++k) probes.push_back(from_unit(p, static_cast<double>(k) / kGrid));
+    for (double v : probes) {
       json cand = s.base;
-      const double v = from_unit(p, u);
       json_set(cand, p.key, v, path);
       check_builds(cand, path + " (" + p.key + " = " + format_number(v) + ")" +
-                             (u > 0 && u < 1 ? " inside the range; a key with only some valid values is tuned with "
-                                               "{keys, choice}"
-                                             : ""));
+                             (v != p.low && v != p.high ? " inside the range; a key with only some valid values is "
+                                                          "tuned with {keys, choice}"
+                                                        : ""));
     }
     s.params.push_back(p);
   }
