@@ -123,6 +123,8 @@ void unregister_temporary(int slot) {
   if (slot >= 0 && slot < kSlots) g_state[slot].store(0, std::memory_order_release);
 }
 
+void remove_registered_temporaries() { remove_temporaries_signal_safe(); }
+
 namespace test_hooks {
 void reset_interrupt() {
   ::alarm(0);

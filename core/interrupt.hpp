@@ -41,6 +41,9 @@ void throw_if_interrupted();
 // the fixed table is full; the normal unwinding still removes the file).
 int register_temporary(const std::string& path);
 void unregister_temporary(int slot);
+// Removes every registered temporary now, as the forced exit does: for an exit
+// that skips the destructors (MPI_Abort ends the job without unwinding).
+void remove_registered_temporaries();
 
 namespace test_hooks {
 // Clears the flag (tests only).

@@ -12,6 +12,8 @@
 #include <thread>
 #include <utility>
 
+#include "core/interrupt.hpp"
+
 namespace usv {
 
 namespace {
@@ -58,9 +60,15 @@ std::vector<Item> unpack(const char* p, std::size_t n) {
 
 int g_diagnostic_fd = 2;
 
+// MPI_Abort ends every process without unwinding: the lock file and the
+// temporaries of this rank are removed first (on a signal the next run finds
+// the folder as after any interrupt), and the job's code is 128 + the signal
+// when it ends because of one (mpirun forwards SIGINT and SIGTERM to the ranks).
 [[noreturn]] void abort_job(const std::string& what) {
   dprintf(g_diagnostic_fd, "usvbench-mpi: %s; ending the job\n", what.c_str());
-  MPI_Abort(MPI_COMM_WORLD, 1);
+  remove_registered_temporaries();
+  const int sig = interrupt_signal();
+  MPI_Abort(MPI_COMM_WORLD, sig > 0 ? 128 + sig : 1);
   std::abort();
 }
 
