@@ -99,7 +99,9 @@ TEST(ResultKind, EachCommandsFolderIsRecognisedByItsFiles) {
   EXPECT_EQ(detect_result_kind(folder("rep", {"claims.json", "runs/", "summary.json"})), ResultKind::reproduction);
   EXPECT_EQ(detect_result_kind(folder("mc", {"sweep.json", "runs.csv", "shard.json"})), ResultKind::montecarlo);
   EXPECT_EQ(detect_result_kind(folder("cmp", {"compare.json", "heldout/"})), ResultKind::compare);
-  EXPECT_EQ(detect_result_kind(folder("tune", {"history.csv", "best.json"})), ResultKind::tune);
+  EXPECT_EQ(detect_result_kind(folder("tune", {"history.csv", "best.json", "summary.json"})), ResultKind::tune);
+  // A tune whose final outputs had begun (no summary.json yet) has not finished.
+  EXPECT_THROW(detect_result_kind(folder("tune_begun", {"tune.journal.csv", "history.csv", "best.json"})), InputError);
   EXPECT_EQ(detect_result_kind(folder("bench", {"bench.json", "timing.csv"})), ResultKind::bench);
   // A sweep that has not finished (journal, no runs.csv) has nothing to draw...
   const std::string mc = folder("unfinished", {"sweep.json", "runs.journal.csv"});

@@ -33,7 +33,7 @@ std::optional<ResultKind> result_kind_of(const std::string& dir) {
   if (has(dir, "claims.json") && has(dir, "runs")) return ResultKind::reproduction;
   if (has(dir, "sweep.json") && has(dir, "runs.csv")) return ResultKind::montecarlo;
   if (has(dir, "compare.json")) return ResultKind::compare;
-  if (has(dir, "history.csv") && has(dir, "best.json")) return ResultKind::tune;
+  if (has(dir, "history.csv") && has(dir, "best.json") && has(dir, "summary.json")) return ResultKind::tune;
   if (has(dir, "bench.json") && has(dir, "timing.csv")) return ResultKind::bench;
   if (has(dir, "metrics.json") && has(dir, "scenario.json")) return ResultKind::simulate;
   return std::nullopt;
@@ -57,6 +57,9 @@ ResultKind detect_result_kind(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError("figures: " + dir + " is not a folder");
   if (const auto k = result_kind_of(dir)) return *k;
+  if (const auto c = claimed_result_kind(dir))
+    throw InputError("figures: " + dir + " holds the unfinished results of `usvbench " + result_kind_name(c->kind) +
+                     "` (stopped or failed before its last output); finish it with --resume first");
   throw InputError("figures: " + dir +
                    " holds no finished results of reproduce, montecarlo, merge, tune, compare or bench "
                    "(none of claims.json, runs.csv, compare.json, history.csv, timing.csv)");

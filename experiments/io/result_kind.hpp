@@ -13,7 +13,8 @@ enum class ResultKind { simulate, reproduction, montecarlo, tune, compare, bench
 const char* result_kind_name(ResultKind k);  // "simulate", "reproduce", "montecarlo", "tune", "compare", "bench"
 
 // reproduce: claims.json + runs/; montecarlo/merge: sweep.json + runs.csv;
-// compare: compare.json; tune: history.csv + best.json; bench: bench.json +
+// compare: compare.json; tune: history.csv + best.json + summary.json (written
+// last, so an interrupted tune is unfinished); bench: bench.json +
 // timing.csv; simulate: metrics.json + scenario.json. Nothing when none matches.
 std::optional<ResultKind> result_kind_of(const std::string& dir);
 
@@ -27,7 +28,8 @@ struct ClaimedKind {
 };
 std::optional<ClaimedKind> claimed_result_kind(const std::string& dir);
 
-// As result_kind_of, InputError naming the folder when none matches (or it is not a folder).
+// As result_kind_of, InputError naming the folder when none matches (or it is not a folder,
+// or it holds a command's unfinished results).
 ResultKind detect_result_kind(const std::string& dir);
 
 // InputError (naming the folder and the other command) when dir holds the

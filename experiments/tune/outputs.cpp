@@ -1,5 +1,5 @@
 // The outputs of `usvbench tune` in DIR (docs/tuning.md "Outputs in DIR"):
-// best.json, history.csv, summary.json, tracks/, figures/ and the report, all
+// best.json, history.csv, tracks/, figures/, the report and summary.json (last),
 // written by the writer process only, under temporary names renamed into place.
 #include <cmath>
 #include <cstdio>
@@ -175,8 +175,10 @@ TuneResult finish_tune(const TuneSpec& s, const TuneOptions& opt, const TuneRun&
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary["wall_seconds"] = res.wall_seconds;
   summary["replayed_from_journal"] = run.replayed;
-  write_file_atomic(opt.out + "/summary.json", summary.dump(2) + "\n");
   write_report(s, opt, run, res, summary, figures);
+  // summary.json last: it marks the folder a finished tune (experiments/io/result_kind.hpp), so a
+  // signal or a failure before it leaves an unfinished folder that --resume completes.
+  write_file_atomic(opt.out + "/summary.json", summary.dump(2) + "\n");
   throw_if_interrupted();  // Ctrl-C while drawing: the results and report are written, exit 130/143
   return res;
 }
