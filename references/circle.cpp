@@ -8,6 +8,10 @@ namespace usv {
 void CircleParams::validate(const std::string& path) const {
   require_positive(path, "radius", radius);
   if (direction != 1 && direction != -1) fail_key(path, "direction", "must be +1 or -1");
+  // The k-th derivative is at most R omega^k.
+  require_reference_rates(path, "radius", radius, "omega", omega);
+  require_reference_value(path, "cx", cx);
+  require_reference_value(path, "cy", cy);
 }
 
 RefPoint CircleReference::eval(double t) const {

@@ -15,6 +15,12 @@ void Figure8Params::validate(const std::string& path) const {
   require_positive(path, "A", A);
   require_positive(path, "B", B);
   require_positive(path, "period", period);
+  // x = cx + A sin, y = cy + B/2 sin 2: the k-th derivative is at most A w^k, 2^k B w^k / 2.
+  const double w = 2.0 * kPi / period;
+  require_reference_rates(path, "A", A, "period", w);
+  require_reference_rates(path, "B", B, "period", 2 * w);
+  require_reference_value(path, "cx", cx);
+  require_reference_value(path, "cy", cy);
 }
 
 Figure8Reference::Figure8Reference(const Figure8Params& p) : p_(p), w_(2.0 * kPi / p.period) {}

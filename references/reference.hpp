@@ -5,8 +5,12 @@
 // function-local static registry is built on first use.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
+#include <string>
 
+#include "core/params.hpp"
 #include "core/registry.hpp"
 #include "core/types.hpp"
 
@@ -18,6 +22,31 @@ class Reference {
   virtual RefPoint eval(double t) const = 0;
   virtual json to_json() const = 0;  // resolved parameters, including "type"
 };
+
+// The largest magnitude of a reference's position and derivatives: the
+// guidance and the controllers square them (speed^2, tracking distance^2), so
+// anything beyond sqrt(DBL_MAX) ~ 1.3e154 overflows; a margin for the sums.
+constexpr double kMaxReferenceValue = 1e150;
+
+// |value| at key at most kMaxReferenceValue, else an InputError naming the key.
+inline void require_reference_value(const std::string& path, const char* key, double value) {
+  if (!(std::fabs(value) <= kMaxReferenceValue))
+    fail_key(path, key, format_number(value) + " is out of range: at most " + format_number(kMaxReferenceValue) +
+                            " (the guidance and the controllers square the reference's values)");
+}
+
+// A size (at size_key, m) whose k-th derivative is at most size * rate^k, k = 1..3
+// (rate at rate_key, 1/s): InputError naming the key responsible when one exceeds
+// kMaxReferenceValue.
+inline void require_reference_rates(const std::string& path, const char* size_key, double size, const char* rate_key,
+                                    double rate) {
+  require_reference_value(path, size_key, size);
+  const double r = std::max(1.0, std::fabs(rate));
+  if (!(std::fabs(size) * r * r * r <= kMaxReferenceValue))
+    fail_key(path, rate_key, "gives derivatives of the reference beyond " + format_number(kMaxReferenceValue) + " (" +
+                                 size_key + " " + format_number(size) + " times the rate " + format_number(rate) +
+                                 " 1/s, cubed)");
+}
 
 struct NoContext {};
 using ReferenceRegistry = Registry<Reference, NoContext>;

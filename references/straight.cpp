@@ -1,9 +1,15 @@
 // Straight line x_d = x0 + a t, y_d = y0 + b t (section 4.1: x_d = 10 t, y_d = t).
 #include "references/straight.hpp"
 
+#include <utility>
+
 namespace usv {
 
-void StraightParams::validate(const std::string&) const {}
+// The position over [0, t_final] is checked with the scenario (experiments/sim/scenario.cpp).
+void StraightParams::validate(const std::string& path) const {
+  for (const auto& [key, v] : {std::pair{"x0", x0}, std::pair{"y0", y0}, std::pair{"a", a}, std::pair{"b", b}})
+    require_reference_value(path, key, v);
+}
 
 RefPoint StraightReference::eval(double t) const {
   RefPoint r;

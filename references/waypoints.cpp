@@ -77,11 +77,14 @@ void WaypointsParams::validate(const std::string& path) const {
     for (int k = 0; k < 2; ++k)
       if (!std::isfinite(waypoints[i][k]))
         throw InputError(wkey + "." + std::to_string(i) + "." + std::to_string(k) + ": must be finite");
+      else
+        require_reference_value(wkey + "." + std::to_string(i), std::to_string(k).c_str(), waypoints[i][k]);
     if (i > 0 && waypoints[i] == waypoints[i - 1])
       throw InputError(wkey + "." + std::to_string(i) + ": equals waypoint " + std::to_string(i - 1) +
                        " (consecutive waypoints must differ)");
   }
   require_positive(path, "speed", speed);
+  require_reference_value(path, "speed", speed);
   if (!leg_speeds.empty()) {
     const std::size_t legs = waypoints.size() - 1;
     if (leg_speeds.size() != legs)
@@ -91,6 +94,8 @@ void WaypointsParams::validate(const std::string& path) const {
       if (!(leg_speeds[i] > 0) || !std::isfinite(leg_speeds[i]))
         throw InputError(join_path(path, "leg_speeds") + "." + std::to_string(i) + ": must be finite and > 0 (got " +
                          format_number(leg_speeds[i]) + ")");
+      else
+        require_reference_value(join_path(path, "leg_speeds"), std::to_string(i).c_str(), leg_speeds[i]);
   }
   require_one_of(path, "start", start, {"rest", "cruise"});
   require_one_of(path, "end", end, {"rest", "cruise"});

@@ -134,17 +134,25 @@ void check_rate_limit_integrator(const VesselParams& v, const SimulationParams& 
 }
 
 // A reference whose position or derivatives overflow (extreme sizes, speeds
-// or periods) is bad input, not a divergence of the controller at t = 0.
+// or periods), or grow so large that the squares the guidance forms of them
+// overflow (kMaxReferenceValue), is bad input, not a divergence of the
+// controller at t = 0. Each reference checks its keys (naming the key); this
+// catches what only the combination or the horizon gives.
 void check_reference_finite(const Reference& ref, double t_final) {
   constexpr int kPoints = 256;
   for (int k = 0; k <= kPoints; ++k) {
     const double t = t_final * k / kPoints;
     const RefPoint p = ref.eval(t);
     const double v[] = {p.xd, p.yd, p.xd1, p.yd1, p.xd2, p.yd2, p.xd3, p.yd3};
-    for (double x : v)
+    for (double x : v) {
       if (!std::isfinite(x))
         throw InputError("reference: its position or a derivative is not finite at t = " + format_number(t) +
                          " s (sizes, speeds or periods out of range)");
+      if (std::fabs(x) > kMaxReferenceValue)
+        throw InputError("reference: its position or a derivative reaches " + format_number(x) + " at t = " +
+                         format_number(t) + " s, beyond " + format_number(kMaxReferenceValue) +
+                         " (sizes, speeds or periods out of range, or simulation.t_final too long)");
+    }
   }
 }
 }  // namespace
