@@ -9,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "core/interrupt.hpp"
 #include "core/io.hpp"
+#include "core/json_file.hpp"
 #include "core/params.hpp"
 #include "experiments/montecarlo/montecarlo.hpp"
 #include "experiments/sweep/sweep.hpp"
@@ -67,6 +68,9 @@ class MonteCarloCommand : public Command {
     if (!sweep_file.empty() || given("--seed") || given("--runs") || given("--shard") || keep >= 0 || opt.resume)
       throw usv::InputError("--replay: the sweep, its seed and runs come from " + replay_dir +
                             "/sweep.json; do not give a sweep file, --seed, --runs, --shard, --keep or --resume");
+    usv::refuse_non_folder(replay_dir, "--replay");  // a FIFO or file cannot hold a sweep
+    if (!std::filesystem::is_directory(replay_dir))
+      throw usv::InputError("--replay: " + replay_dir + " does not exist (give the folder of a finished montecarlo)");
     const usv::OutputLock lock(replay_dir);
     usv::replay_run(replay_dir, replay_index, replay_config);
     usv::throw_if_interrupted();

@@ -206,6 +206,13 @@ json parse_json_strict(const std::string& text, const std::string& origin) {
   return sax.result();
 }
 
+void refuse_non_folder(const std::string& path, const std::string& what) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISDIR(st.st_mode)) return;
+  const char* kind = S_ISFIFO(st.st_mode) ? "a FIFO" : S_ISREG(st.st_mode) ? "a regular file" : "a special file";
+  throw InputError(what + ": " + path + " is not a folder (" + kind + ")");
+}
+
 json load_json_file(const std::string& path) {
   // O_NONBLOCK: opening a FIFO must not wait for a writer; anything but a regular
   // file (FIFO, folder, device) is refused before a byte is read.

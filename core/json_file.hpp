@@ -36,6 +36,11 @@ json parse_json_strict(const std::string& text, const std::string& origin);
 // Reads and strictly parses a file; a missing or unreadable file is an InputError.
 json load_json_file(const std::string& path);
 
+// An InputError "<what>: <path> is not a folder (a FIFO, a regular file or a
+// special file)" when `path` exists and is no folder; nothing when it is a
+// folder or does not exist (the caller names a missing one).
+void refuse_non_folder(const std::string& path, const std::string& what);
+
 // A scenario (or fragment) given inline as an object, or as a path to a JSON
 // file, relative paths taken from base_dir (the folder of the file that names
 // it); anything else is an InputError naming `what`.

@@ -99,14 +99,24 @@ DoneSet open_journal(const std::string& out, const Sweep& s, const Shard& shard,
     js = mark_done(journal, s, ts, done);
   }
   fs::create_directories(out);
-  write_file_atomic(out + "/sweep.json", s.source.dump(2) + "\n");
-  write_file_atomic(out + "/shard.json", shard.to_json().dump() + "\n");
-  // The journal holds exactly the complete rows: a new one its header; an
-  // interrupted one loses its torn last line (cut off in place, not copied).
-  if (!js.exists || js.complete == 0) {
-    create_journal(journal, journal_header(s) + "\n");
-  } else if (js.complete < js.size) {
-    truncate_journal(journal, js.complete);
+  try {
+    write_file_atomic(out + "/sweep.json", s.source.dump(2) + "\n");
+    write_file_atomic(out + "/shard.json", shard.to_json().dump() + "\n");
+    // The journal holds exactly the complete rows: a new one its header; an
+    // interrupted one loses its torn last line (cut off in place, not copied).
+    if (!js.exists || js.complete == 0) {
+      create_journal(journal, journal_header(s) + "\n");
+    } else if (js.complete < js.size) {
+      truncate_journal(journal, js.complete);
+    }
+  } catch (...) {
+    // A new sweep that could not start (a full disk) leaves nothing: the folder
+    // is then no unfinished montecarlo, and the lock removes it if it made it.
+    if (!js.exists) {
+      std::error_code ec;
+      for (const char* f : {"sweep.json", "shard.json", kJournalFile}) fs::remove(out + "/" + f, ec);
+    }
+    throw;
   }
   return done;
 }

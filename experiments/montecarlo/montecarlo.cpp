@@ -17,6 +17,7 @@
 #include "analysis/sweep_report.hpp"
 #include "analysis/sweep_summary.hpp"
 #include "core/interrupt.hpp"
+#include "core/json_file.hpp"
 #include "experiments/io/figures.hpp"
 #include "experiments/io/journal_file.hpp"
 #include "experiments/montecarlo/journal.hpp"
@@ -172,7 +173,8 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
 
 MonteCarloResult merge_shards(const std::vector<std::string>& dirs, const std::string& out, bool figures) {
   // The output must be a folder of its own (new, empty, or an earlier merge of the
-  // same sweep), and every shard is given once.
+  // same sweep), and every shard is given once, as a folder.
+  for (const std::string& d : dirs) refuse_non_folder(d, "merge: shard folder");
   if (fs::exists(out + "/sweep.json") && !dirs.empty() &&
       load_json_file(out + "/sweep.json") != load_json_file(dirs[0] + "/sweep.json"))
     throw InputError("merge: --out " + out + " holds another sweep; choose a new folder");
