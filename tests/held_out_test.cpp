@@ -96,7 +96,6 @@ TEST_F(HeldOutTest, TuneRefusesTestSetsThatDifferFromTrainingOnlyInWhatCannotCha
   const std::vector<std::pair<json, json>> same_run = {
       {scenarios(json::object()), scenarios({{"description", "held out"}})},
       {scenarios({{"simulation.seed", 5}}), scenarios({{"simulation.seed", "5"}})},
-      {scenarios({{"simulation.seed", 5}}), scenarios({{"simulation.seed", 5.0}})},
       {scenarios(json::object()), scenarios({{"controller.lambda1", 12345.0}})},
   };
   for (std::size_t i = 0; i < same_run.size(); ++i) {

@@ -31,7 +31,7 @@ TEST_F(CliTest, AFifoAsReplayFolderOrMergeShardIsBadInputNamingTheOption) {
 }
 
 TEST_F(CliTest, AnArrayIndexNotWrittenInDigitsMustBeANonNegativeInteger) {
-  for (const char* index : {"1e0", "-1", "+1", "1.0"}) {
+  for (const char* index : {"1e0", "-1", "+1", "0x1"}) {
     const std::string set = std::string("reference.waypoints.") + index + ".0=5";
     const CliResult r = run({"simulate", paper("waypoints"), "--set", set, "--out", (root_ / "w").string()});
     EXPECT_EQ(r.exit_code, 2) << r.err;

@@ -49,9 +49,9 @@ class MpiCommandKindTest : public test::TempDirTest {
   int mpmd(const std::vector<std::string>& a, const std::vector<std::string>& b) {
     std::string cmd = "cd " + quote(root_.string()) + " && CI=1 timeout -k 5 60 " + quote(USVBENCH_MPIRUN) +
                       " --allow-run-as-root --oversubscribe";
-    for (const auto* args : {&a, &b}) {
-      cmd += std::string(args == &b ? " :" : "") + " -n 1 " + quote(USVBENCH_MPI_BINARY);
-      for (const auto& s : *args) cmd += " " + quote(s);
+    for (int r = 0; r < 2; ++r) {
+      cmd += std::string(r == 1 ? " :" : "") + " -n 1 " + quote(USVBENCH_MPI_BINARY);
+      for (const auto& s : r == 0 ? a : b) cmd += " " + quote(s);
     }
     cmd += " >" + quote((root_ / "out.txt").string()) + " 2>" + quote((root_ / "err.txt").string()) + " </dev/null";
     const auto t0 = std::chrono::steady_clock::now();

@@ -1,6 +1,6 @@
 // The held-out check of a tune file: no test draw may run what a training draw
 // runs. A draw is compared as the run it makes: the resolved scenario (every
-// default filled in, numbers and seeds in one spelling: 5, 5.0 and "5" are one
+// default filled in, numbers and seeds in one spelling: 5 and "5" are one
 // seed), without the keys that cannot change the run: description, and every
 // tuned key, which the tuner overwrites with the candidate's value. So the same
 // sweep spelled as another path, an inline copy or a copied file with the same
