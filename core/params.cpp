@@ -111,11 +111,12 @@ void json_set(json& j, const std::string& dotted, const json& value, const std::
     const bool last = i + 1 == parts.size();
     if (node->is_array()) {
       std::size_t k = 0;
-      if (!parse_index(p, k))
+      const bool digits = !p.empty() && p.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits)
         throw InputError(what + ": index \"" + p + "\" of " + dotted +
                          " must be a non-negative integer written in digits (0, 1, ...; the array has " +
                          std::to_string(node->size()) + " entries)");
-      if (k >= node->size())
+      if (!parse_index(p, k) || k >= node->size())  // digits beyond size_t, or past the end
         throw InputError(what + ": index " + p + " of " + dotted + " out of range (the array has " +
                          std::to_string(node->size()) + " entries)");
       node = &(*node)[k];
