@@ -51,13 +51,10 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
 // control() and plant_derivative() as always-inline bodies: a node evaluates
 // both (node_derivative) without two more call frames per step; the public
 // functions are these bodies.
-[[gnu::always_inline]] inline Vec3 ClosedLoop::control_impl(const TimeInputs& in, const VesselState& vs,
-                                                           const StateVec& x, StateVec& dx, Sample* rec,
-                                                           StepInfo* info) const {
+[[gnu::always_inline]] inline Vec3 ClosedLoop::control_body(const TimeInputs& in, const VesselState& vs,
+                                                           const VesselState& y, const StateVec& x, StateVec& dx,
+                                                           Sample* rec, StepInfo* info) const {
   const double t = in.t;
-  VesselState measured;  // the controller and the observer see y (sensor noise); the metrics x
-  if (sea_.sensors_on()) measured = sea_.measure(vs, in.sea);
-  const VesselState& y = sea_.sensors_on() ? measured : vs;
   const RefPoint& ref = in.ref;
   DisturbanceEstimate est;
   const double* xo = x.data() + 6 + nc_;
@@ -99,6 +96,18 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
     rec->has_state_estimate = s_.observer->state_estimate(y, xo, rec->eta_hat, rec->nu_hat);
   }
   return tau;
+}
+
+[[gnu::noinline]] Vec3 ClosedLoop::control_measured(const TimeInputs& in, const VesselState& vs, const StateVec& x,
+                                                    StateVec& dx, Sample* rec, StepInfo* info) const {
+  return control_body(in, vs, sea_.measure(vs, in.sea), x, dx, rec, info);
+}
+
+[[gnu::always_inline]] inline Vec3 ClosedLoop::control_impl(const TimeInputs& in, const VesselState& vs,
+                                                           const StateVec& x, StateVec& dx, Sample* rec,
+                                                           StepInfo* info) const {
+  if (sea_.sensors_on()) return control_measured(in, vs, x, dx, rec, info);
+  return control_body(in, vs, vs, x, dx, rec, info);
 }
 
 void ClosedLoop::plant_derivative(double t, const StateVec& x, const Vec3& tau, StateVec& dx, StepInfo* info) const {

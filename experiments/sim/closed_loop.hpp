@@ -50,7 +50,8 @@ class ClosedLoop {
   // record (per-step checks and what the metrics accumulate).
   void derivative(double t, const StateVec& x, StateVec& dx, Sample* rec = nullptr, StepInfo* info = nullptr) const;
   // The same with the time inputs given (in = time_inputs(t), e.g. from a TimeInputCache).
-  void derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec = nullptr,
+  // Always inline, so that an RK stage (stage_derivative) joins the integrator's step.
+  [[gnu::always_inline]] void derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec = nullptr,
                   StepInfo* info = nullptr) const {
     if (rec || info) {
       node_derivative(in, x, dx, rec, info);
@@ -77,20 +78,40 @@ class ClosedLoop {
 
  private:
   // vs = vessel_state(x), formed once by the caller (a node uses it twice).
+  // With sensor noise, control_measured (out of line) forms y = x + n and runs
+  // control_body on it; without, control_body runs on x itself.
   Vec3 control_impl(const TimeInputs& in, const VesselState& vs, const StateVec& x, StateVec& dx, Sample* rec,
                     StepInfo* info) const;
+  Vec3 control_measured(const TimeInputs& in, const VesselState& vs, const StateVec& x, StateVec& dx, Sample* rec,
+                        StepInfo* info) const;
+  // vs: the true state (the plant's, the metrics'), y: what the controller and the observer see.
+  Vec3 control_body(const TimeInputs& in, const VesselState& vs, const VesselState& y, const StateVec& x,
+                    StateVec& dx, Sample* rec, StepInfo* info) const;
   void plant_impl(const TimeInputs& in, const VesselState& vs, const Vec3& tau, StateVec& dx, StepInfo* info) const;
   // A node (recorded): control() then plant_derivative().
   void node_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx, Sample* rec, StepInfo* info) const;
   // An RK stage, nothing recorded: control() and plant_derivative() fused, the
   // vessel state read once and the plant's derivative written straight into
-  // dx; the same calls with the same arguments, in the same order. Inline:
-  // the integrator's system calls it without one more call frame per stage.
-  void stage_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx) const {
+  // dx; the same calls with the same arguments, in the same order. Always
+  // inline: the integrator's system calls it without one more call frame per
+  // stage. With sensor noise the controller and the observer see y = x + n and
+  // the plant x (measured_stage, out of line); without it they see x itself,
+  // so no measured state is formed. Both forms run the same body for every
+  // plug-in.
+  [[gnu::always_inline]] void stage_derivative(const TimeInputs& in, const StateVec& x, StateVec& dx) const {
     const VesselState vs = vessel_state(x);
-    VesselState measured;  // the controller and the observer see y (sensor noise), the plant x
-    if (sea_.sensors_on()) measured = sea_.measure(vs, in.sea);
-    const VesselState& y = sea_.sensors_on() ? measured : vs;
+    if (sea_.sensors_on())
+      measured_stage(in, vs, x, dx);
+    else
+      stage_body(in, vs, vs, x, dx);
+  }
+  [[gnu::noinline]] void measured_stage(const TimeInputs& in, const VesselState& vs, const StateVec& x,
+                                        StateVec& dx) const {
+    stage_body(in, vs, sea_.measure(vs, in.sea), x, dx);
+  }
+  // vs: the true state (the plant's), y: what the controller and the observer see.
+  [[gnu::always_inline]] void stage_body(const TimeInputs& in, const VesselState& vs, const VesselState& y,
+                                         const StateVec& x, StateVec& dx) const {
     const double* xo = x.data() + 6 + nc_;
     double* const out = dx.data();
     double* xo_dot = out + 6 + nc_;
