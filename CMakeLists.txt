@@ -12,6 +12,7 @@ option(USVBENCH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(USVBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(USVBENCH_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(USVBENCH_PCH "Precompile the heavy third-party headers (nlohmann-json, Eigen, CLI11)" ON)
+option(USVBENCH_UNITY "Compile the cold sources (command line, I/O, tuning, ...) one folder per translation unit" ON)
 option(USVBENCH_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang; see scripts/fuzz.sh)" OFF)
 
 # A missing dependency stops configure with the Debian package that provides it.
@@ -143,6 +144,15 @@ if(USVBENCH_BUILD_BENCHMARKS)
 endif()
 if(USVBENCH_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+# Unity build of the cold folders: each of their sources instantiates the same
+# nlohmann-json (and, in cli/, CLI11) templates, so one translation unit per
+# folder compiles them once (docs/performance.md, "Set-up and build time"). The
+# hot path (plants, controllers, observers, integrators, experiments/sim) keeps
+# one unit per source, so its code generation does not depend on this option.
+if(USVBENCH_UNITY)
+  include(cmake/unity.cmake)
 endif()
 
 # Install rules, the exported CMake package and the Debian packages.
