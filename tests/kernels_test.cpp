@@ -5,7 +5,8 @@
 // and std::pow bit for bit where it falls back to it; sig(x, Power), sig_pair,
 // sig_pair_5_3 and the two-lane sig_pair_5_3_two bit for bit the plain forms;
 // fast_sincos within 2 ulp of sinl/cosl; VesselState::heading is fast_sincos
-// of the current heading bit for bit.
+// of the current heading bit for bit; split_vessel_pairs moves the bits of
+// six doubles from any offset into eta and nu unchanged.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "core/kernels/cbrt.hpp"
+#include "core/kernels/pairs.hpp"
 #include "core/kernels/power.hpp"
 #include "core/kernels/sincos.hpp"
 #include "core/math.hpp"
@@ -246,6 +248,21 @@ TEST(KernelsSinCos, VesselStateHeadingIsFastSinCosOfItsCurrentPsiBitForBit) {
   }
   const VesselState built(Vec3(1, 2, -0.0), Vec3(3, 4, 5));  // the constructor forms the pair
   EXPECT_TRUE(same_bits(built.heading().s, -0.0));
+}
+
+TEST(KernelsPairs, SplitVesselPairsMovesEverySixBitsUnchangedFromAnyOffset) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double vals[] = {1.5, -0.0, 0.0, 4.9e-324, -inf, std::numeric_limits<double>::quiet_NaN(), -2.5e300, 1e-310};
+  alignas(16) double buf[16];
+  for (int off = 0; off < 8; ++off) {  // even and odd offsets: aligned and unaligned packets
+    for (int i = 0; i < 16; ++i) buf[i] = vals[(i + off) % 8];
+    double eta[3] = {7, 7, 7}, nu[3] = {7, 7, 7};
+    split_vessel_pairs(buf + off, eta, nu);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(same_bits(eta[i], buf[off + i])) << "eta " << i << " offset " << off;
+      EXPECT_TRUE(same_bits(nu[i], buf[off + 3 + i])) << "nu " << i << " offset " << off;
+    }
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 
+#include "core/kernels/pairs.hpp"
 #include "core/sample.hpp"
 #include "experiments/sim/scenario.hpp"
 #include "experiments/sim/sea.hpp"
@@ -24,12 +25,12 @@ struct TimeInputs {
 };
 
 // The vessel's part x[0..5] of a closed-loop state, with cos psi, sin psi
-// formed once for the whole stage (VesselState::heading).
+// formed once for the whole stage (VesselState::heading). Read as the packets
+// RK4 stored it in (core/kernels/pairs.hpp).
 inline VesselState vessel_state(const StateVec& x) {
   eigen_assert(x.size() >= 6);
   VesselState s;
-  s.eta = x.segment<3>(0);
-  s.nu = x.segment<3>(3);
+  split_vessel_pairs(x.data(), s.eta.data(), s.nu.data());
   s.cache_heading();
   return s;
 }
