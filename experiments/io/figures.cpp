@@ -28,6 +28,7 @@ const char* script_of(ResultKind k) {
     case ResultKind::tune: return "plot_tune.py";
     case ResultKind::compare: return "plot_compare.py";
     case ResultKind::bench: return "plot_timing.py";
+    case ResultKind::benchmark: return "plot_benchmark.py";
     case ResultKind::simulate: break;
   }
   return "";

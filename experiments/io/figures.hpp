@@ -1,6 +1,6 @@
 // The figures of a result folder, drawn by the matplotlib scripts of analysis/
 // (plot_reproduction.py, plot_montecarlo.py, plot_tune.py, plot_compare.py,
-// plot_timing.py) with /usr/bin/python3, started with an argument vector (no
+// plot_timing.py, plot_benchmark.py) with /usr/bin/python3, started with an argument vector (no
 // shell, core/process.hpp).
 //
 // Figures are an extra: the results (CSV, JSON) are written before them and

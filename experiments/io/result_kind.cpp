@@ -23,6 +23,7 @@ const char* result_kind_name(ResultKind k) {
     case ResultKind::tune: return "tune";
     case ResultKind::compare: return "compare";
     case ResultKind::bench: return "bench";
+    case ResultKind::benchmark: return "benchmark";
   }
   return "";
 }
@@ -33,6 +34,7 @@ std::optional<ResultKind> result_kind_of(const std::string& dir) {
   if (has(dir, "claims.json") && has(dir, "runs")) return ResultKind::reproduction;
   if (has(dir, "sweep.json") && has(dir, "runs.csv")) return ResultKind::montecarlo;
   if (has(dir, "compare.json")) return ResultKind::compare;
+  if (has(dir, "design.json") && has(dir, "per_draw.csv")) return ResultKind::benchmark;
   if (has(dir, "history.csv") && has(dir, "best.json")) return ResultKind::tune;
   if (has(dir, "bench.json") && has(dir, "timing.csv")) return ResultKind::bench;
   if (has(dir, "metrics.json") && has(dir, "scenario.json")) return ResultKind::simulate;
@@ -46,6 +48,7 @@ std::optional<ClaimedKind> claimed_result_kind(const std::string& dir) {
   if (has(dir, "runs.journal.csv")) return ClaimedKind{ResultKind::montecarlo, false};
   if (has(dir, "tune.journal.csv")) return ClaimedKind{ResultKind::tune, false};
   if (has(dir, "heldout_sweep.json")) return ClaimedKind{ResultKind::compare, false};
+  if (has(dir, "design.json")) return ClaimedKind{ResultKind::benchmark, false};
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
     if (it->is_directory(ec) && fs::exists(it->path() / "tune.journal.csv", ec))
       return ClaimedKind{ResultKind::compare, false};
@@ -58,8 +61,8 @@ ResultKind detect_result_kind(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) throw InputError("figures: " + dir + " is not a folder");
   if (const auto k = result_kind_of(dir)) return *k;
   throw InputError("figures: " + dir +
-                   " holds no finished results of reproduce, montecarlo, merge, tune, compare or bench "
-                   "(none of claims.json, runs.csv, compare.json, history.csv, timing.csv)");
+                   " holds no finished results of reproduce, montecarlo, merge, tune, compare, bench or benchmark "
+                   "(none of claims.json, runs.csv, compare.json, history.csv, timing.csv, per_draw.csv)");
 }
 
 void refuse_other_results(const std::string& dir, ResultKind mine) {

@@ -9,12 +9,13 @@
 
 namespace usv {
 
-enum class ResultKind { simulate, reproduction, montecarlo, tune, compare, bench };
-const char* result_kind_name(ResultKind k);  // "simulate", "reproduce", "montecarlo", "tune", "compare", "bench"
+enum class ResultKind { simulate, reproduction, montecarlo, tune, compare, bench, benchmark };
+// "simulate", "reproduce", "montecarlo", "tune", "compare", "bench", "benchmark"
+const char* result_kind_name(ResultKind k);
 
 // reproduce: claims.json + runs/; montecarlo/merge: sweep.json + runs.csv;
 // compare: compare.json; tune: history.csv + best.json; bench: bench.json +
-// timing.csv; simulate: metrics.json + scenario.json. Nothing when none matches.
+// timing.csv; benchmark: design.json + per_draw.csv; simulate: metrics.json + scenario.json. Nothing when none matches.
 std::optional<ResultKind> result_kind_of(const std::string& dir);
 
 // The command whose results dir holds, finished or not: result_kind_of, else the
