@@ -1,7 +1,7 @@
 // The statistics stage's view of a benchmark folder (experiments/benchmark/analysis.hpp):
 // the inputs read and checked (analysis_input.cpp), and the pieces that turn
 // them into the leaderboard (leaderboard.cpp), the verdicts (verdicts.cpp,
-// verdicts_claims.cpp) and the report (report.cpp).
+// verdicts_claims.cpp, verdicts_secondary.cpp) and the report (report.cpp).
 #pragma once
 
 #include <cstdint>
@@ -62,8 +62,11 @@ int task_index(const Inputs& in, const std::string& name);        // -1 for "ove
 // Held-out scores of controller c under tuning seed k on task t, or on the
 // overall endpoint when t == -1 (the task-weighted mean per draw index).
 std::vector<double> scores(const Inputs& in, int t, int c, int k);
-// The held-out rows of (t, c, k); t >= 0.
+// The held-out rows of (t, c, k); t >= 0. rows_of: under c's chosen gains.
 const std::vector<DrawResult>& rows(const Inputs& in, int t, int c, int k);
+inline const std::vector<DrawResult>& rows_of(const Inputs& in, int t, int c) {
+  return rows(in, t, c, in.chosen[static_cast<std::size_t>(c)]);
+}
 // Divergences among those rows (t == -1: all tasks' rows up to overall_draws).
 std::pair<long, long> divergences(const Inputs& in, int t, int c, int k);
 // "overall" for t == -1, else the task's name.
@@ -86,6 +89,7 @@ json verdicts_json(const Inputs& in);
 json leaderboard_json(const Inputs& in);
 std::string leaderboard_csv(const json& leaderboard);
 json claims_json(const Inputs& in);
+json secondary_json(const Inputs& in);  // descriptive medians of the secondary metric families
 // report.md and report.html; figures_note empty when the figures were drawn (files listed).
 std::pair<std::string, std::string> report_documents(const Inputs& in, const json& leaderboard, const json& verdicts,
                                                      const std::vector<std::string>& figure_files,

@@ -87,6 +87,23 @@ std::pair<std::string, std::string> report_documents(const Inputs& in, const jso
                     c["verdict"].get<std::string>(), detail.empty() ? "—" : detail});
   }
   rep.table({"id", "claim", "measurement", "verdict", "per task"}, rows);
+  rep.heading("Secondary metrics (descriptive)");
+  rep.paragraph("Median over held-out draws under the chosen gains (never-settled and diverged draws rank worst); "
+                "no test, no verdict. Families and every metric: verdicts.json \"secondary\".");
+  const char* shown[] = {"rms_ep_steady", "settling_time", "effort_tau_u", "peak_tau_u", "chattering_tau_u",
+                         "saturated_fraction"};
+  rows.clear();
+  for (const auto& r : v["secondary"]["rows"]) {
+    std::vector<std::string> row = {r["task"].get<std::string>(), r["controller"].get<std::string>()};
+    for (const char* m : shown) {
+      const json& x = r["median"][m];
+      row.push_back(x.is_string() ? x.get<std::string>() : fmt(num(x)));
+    }
+    rows.push_back(row);
+  }
+  std::vector<std::string> head = {"task", "controller"};
+  for (const char* m : shown) head.push_back(m);
+  rep.table(head, rows);
   if (figures_note.empty()) {
     rep.heading("Figures");
     for (const auto& f : figure_files) rep.image("figures/" + f, caption_of(f));

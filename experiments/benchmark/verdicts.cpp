@@ -110,6 +110,7 @@ json verdicts_json(const Inputs& in) {
             {"minimum_detectable_effect", {{"power", 0.8}, {"alpha", "alpha / family size"}}},
             {"comparisons", comps}};
   j["claims"] = claims_json(in);
+  j["secondary"] = secondary_json(in);
   return j;
 }
 
