@@ -18,9 +18,10 @@ namespace {
   throw InputError(file + ": " + key + ": " + what);
 }
 
-const json& need(const json& j, const std::string& file, const std::string& key) {
+// j's member `key` (dotted); `shown` names it in the message (its full path in the file).
+const json& need(const json& j, const std::string& file, const std::string& key, const std::string& shown = "") {
   const json* v = j.is_object() ? json_at(j, key) : nullptr;
-  if (!v) bad(file, key, "missing");
+  if (!v) bad(file, shown.empty() ? key : shown, "missing");
   return *v;
 }
 
@@ -76,13 +77,13 @@ void read_design(Inputs& in, const std::string& file) {
   if (!ts.is_array() || ts.empty()) bad(file, "tasks", "must be a non-empty array");
   for (const auto& t : ts) {
     TaskInfo ti;
-    ti.name = need_name(need(t, file, "tasks.name"), file, "tasks.name");
+    ti.name = need_name(need(t, file, "name", "tasks.name"), file, "tasks.name");
     if (ti.name == "overall") bad(file, "tasks.name", "\"overall\" is reserved for the task-weighted endpoint");
-    const json& w = need(t, file, "tasks.weight");
+    const json& w = need(t, file, "weight", "tasks.weight");
     if (!w.is_number() || !(w.get<double>() > 0) || !std::isfinite(w.get<double>()))
       bad(file, "tasks.weight", "must be a positive number (task " + ti.name + ")");
     ti.weight = w.get<double>();
-    const json& n = need(t, file, "tasks.heldout.draws");
+    const json& n = need(t, file, "heldout.draws", "tasks.heldout.draws");
     if (!n.is_number_integer() || n.get<long long>() < 1 || n.get<long long>() > 100000000)
       bad(file, "tasks.heldout.draws", "must be a positive integer (task " + ti.name + ")");
     ti.heldout = n.get<int>();
@@ -104,8 +105,8 @@ void read_design(Inputs& in, const std::string& file) {
   const json& fam = need(d, file, "family.primary");
   if (!fam.is_array() || fam.empty()) bad(file, "family.primary", "must be a non-empty array");
   for (const auto& m : fam) {
-    FamilyMember fm{need_name(need(m, file, "family.primary.baseline"), file, "family.primary.baseline"),
-                    need_name(need(m, file, "family.primary.task"), file, "family.primary.task")};
+    FamilyMember fm{need_name(need(m, file, "baseline", "family.primary.baseline"), file, "family.primary.baseline"),
+                    need_name(need(m, file, "task", "family.primary.task"), file, "family.primary.task")};
     if (fm.baseline == in.proposed || controller_index(in, fm.baseline) < 0)
       bad(file, "family.primary.baseline", fm.baseline + " is not a baseline among controllers");
     if (fm.task != "overall" && task_index(in, fm.task) < 0)
@@ -123,15 +124,17 @@ void read_tuning(Inputs& in, const std::string& file) {
   in.tuning = load_json_file(file);
   const json* root = in.tuning.is_object() && in.tuning.contains("controllers") ? &in.tuning["controllers"] : &in.tuning;
   for (const auto& c : in.controllers) {
-    const json& e = need(*root, file, c);
+    // Looked up whole, not as a dotted path: a controller name may hold a '.'.
+    if (!root->is_object() || !root->contains(c)) bad(file, c, "missing (every controller of design.json has an entry)");
+    const json& e = (*root)[c];
     const std::string key = c + ".chosen_seed";
-    const std::string s = seed_text(need(e, file, "chosen_seed"), file, key);
+    const std::string s = seed_text(need(e, file, "chosen_seed", key), file, key);
     int k = -1;
     for (std::size_t i = 0; i < in.seeds.size(); ++i)
       if (in.seeds[i] == s) k = static_cast<int>(i);
     if (k < 0) bad(file, key, s + " is not among design.json's tuning_seeds");
     in.chosen.push_back(k);
-    const json& seeds = need(e, file, "seeds");
+    const json& seeds = need(e, file, "seeds", c + ".seeds");
     if (!seeds.is_array()) bad(file, c + ".seeds", "must be an array");
   }
 }
