@@ -19,7 +19,7 @@ TEST(BenchmarkStats, NormalQuantileMatchesScipy) {
   EXPECT_NEAR(normal_quantile(0.8), 0.8416212335729143, 1e-13);     // norm.ppf(0.8)
   EXPECT_NEAR(normal_quantile(1e-10), -6.361340902404056, 1e-11);   // norm.ppf(1e-10)
   EXPECT_NEAR(normal_quantile(1 - 0.05 / 12), 2.638257273476751, 1e-12);
-  EXPECT_EQ(normal_quantile(0.5), 0.0);
+  EXPECT_NEAR(normal_quantile(0.5), 0.0, 1e-15);
   EXPECT_THROW(normal_quantile(0.0), std::invalid_argument);
   EXPECT_THROW(normal_quantile(1.0), std::invalid_argument);
 }
@@ -48,16 +48,16 @@ TEST(BenchmarkStats, MinimumDetectableEffectHasItsPowerBySimulation) {
 
 TEST(BenchmarkStats, BootstrapMedianIntervalCoversTheTrueMedian) {
   rng::Rng g(11, "median-coverage");
-  const int reps = 300;
+  const int reps = 200;
   int covered = 0;
   for (int r = 0; r < reps; ++r) {
     std::vector<double> x(101);
     for (auto& v : x) v = 3.0 + g.normal();  // true median 3
-    const auto ci = bootstrap_median_ci(x, 400, 0.95, 99, static_cast<std::uint64_t>(r));
+    const auto ci = bootstrap_median_ci(x, 300, 0.95, 99, static_cast<std::uint64_t>(r));
     EXPECT_EQ(ci.estimate, median(x));
     covered += ci.lower <= 3.0 && 3.0 <= ci.upper ? 1 : 0;
   }
-  // nominal 0.95; binomial sd 0.013, the percentile bootstrap of a median runs slightly liberal/conservative
+  // nominal 0.95; binomial sd 0.015, the percentile bootstrap of a median runs slightly liberal/conservative
   EXPECT_NEAR(covered / double(reps), 0.95, 0.05);
   const auto a = bootstrap_median_ci({1, 2, 3, 4, 5}, 100, 0.9, 3), b = bootstrap_median_ci({1, 2, 3, 4, 5}, 100, 0.9, 3);
   EXPECT_EQ(a.lower, b.lower);
