@@ -1,7 +1,7 @@
 // The secondary metrics of verdicts.json: descriptive only (no test, no
 // verdict), in declared families, per task and controller under the chosen
 // gains: the median over held-out draws under the order finite < never <
-// diverged (an empty cell is "never"), so that a cell whose median draw
+// diverged (an empty cell is "never"; null if no draw has a value), so that a cell whose median draw
 // diverged says so instead of averaging it away.
 #include "experiments/benchmark/analysis_internal.hpp"
 
@@ -26,7 +26,11 @@ const std::vector<Family>& families() {
   return f;
 }
 
+// null when no draw has the metric (its column is absent or it is never defined).
 json median_cell(const std::vector<DrawResult>& rs, Metric m) {
+  bool any = false;
+  for (const auto& r : rs) any = any || r.metrics.has(m);
+  if (!any) return nullptr;
   std::vector<stats::Outcome> o;
   for (const auto& r : rs)
     o.push_back(r.diverged ? stats::Outcome::diverged()
