@@ -282,5 +282,15 @@ TEST_F(BenchmarkAnalysis, FiguresAreDrawnAndTheFolderIsABenchmark) {
   EXPECT_EQ(html.find("not drawn"), std::string::npos);
 }
 
+TEST_F(BenchmarkAnalysis, AnUnfinishedBenchmarkFolderIsClaimed) {
+  std::ofstream(root_ / "design.json") << "{}";
+  const auto k = claimed_result_kind(root_.string());
+  ASSERT_TRUE(k.has_value());
+  EXPECT_EQ(k->kind, ResultKind::benchmark);
+  EXPECT_FALSE(k->finished);
+  EXPECT_THROW(refuse_other_results(root_.string(), ResultKind::montecarlo), InputError);
+  EXPECT_NO_THROW(refuse_other_results(root_.string(), ResultKind::benchmark));
+}
+
 }  // namespace
 }  // namespace usv::test
