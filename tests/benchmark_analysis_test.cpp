@@ -196,9 +196,11 @@ TEST_F(BenchmarkAnalysis, ClaimsAreEvaluatedPerDrawOnEveryTask) {
   EXPECT_EQ(verdict["C8"], "not testable");   // no binn_ntsm-ndob
   EXPECT_EQ(verdict["C9"], "holds");
   // Secondary (descriptive): smc's median settling time is 12 + 0.1 N(0, 1) over 50 draws.
-  for (const auto& r : v["secondary"]["rows"])
-    if (r["task"] == "straight" && r["controller"] == "smc")
+  for (const auto& r : v["secondary"]["rows"]) {
+    if (r["task"] == "straight" && r["controller"] == "smc") {
       EXPECT_NEAR(r["median"]["settling_time"].get<double>(), 12.0, 0.05);
+    }
+  }
   // Claims family: C1, C2, C3 (1 metric), C5 and C6 (2 metrics) on 2 tasks against smc/ntsm.
   EXPECT_EQ(v["claims"]["family"]["size"], 2 * (1 + 1 + 1 + 2 + 2));
 }
