@@ -109,9 +109,20 @@ if(USVBENCH_BUILD_BENCHMARKS)
   target_link_libraries(usvbench_cli PUBLIC usvbench_bench benchmark::benchmark)
   target_compile_definitions(usvbench_cli PRIVATE USVBENCH_HAVE_BENCHMARKS=1)
 endif()
+target_link_libraries(usvbench_cli PRIVATE ${CMAKE_DL_LIBS})  # --plugin: dlopen (cli/plugins.cpp)
 add_executable(usvbench cli/main.cpp)
 target_link_libraries(usvbench PRIVATE usvbench_cli)
 target_compile_options(usvbench PRIVATE ${USV_WARNINGS})
+# A plug-in (cli/plugin_api.hpp) links no copy of the library: its references
+# resolve to the executable's symbols, so its types land in the one registry.
+set_target_properties(usvbench PROPERTIES ENABLE_EXPORTS ON)
+
+# The plug-in API for a shared object loaded by --plugin: headers and their
+# header-only dependencies, no library (usvbench::plugin when installed).
+add_library(usvbench_plugin_api INTERFACE)
+target_include_directories(usvbench_plugin_api INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(usvbench_plugin_api INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_features(usvbench_plugin_api INTERFACE cxx_std_17)
 
 # usvbench-mpi: the same commands with Monte Carlo and tuning spread over the
 # ranks of an MPI job (experiments/exec/mpi/). Built when MPI is found; the plain
@@ -127,6 +138,7 @@ if(MPI_CXX_FOUND)
   add_executable(usvbench-mpi experiments/exec/mpi/mpi_main.cpp)
   target_link_libraries(usvbench-mpi PRIVATE usvbench_cli usvbench_mpi)
   target_compile_options(usvbench-mpi PRIVATE ${USV_WARNINGS})
+  set_target_properties(usvbench-mpi PROPERTIES ENABLE_EXPORTS ON)  # --plugin on every rank
 elseif(USVBENCH_MPI)
   message(STATUS "MPI not found: usvbench-mpi is not built (apt-get install -y libopenmpi-dev openmpi-bin)")
 endif()

@@ -8,6 +8,7 @@
 //   commands_tune.cpp   tune, compare
 //   commands_bench.cpp  bench
 //   commands_figures.cpp figures
+//   commands_plugin.cpp check-plugin
 //   options.cpp         checks of numeric options
 #pragma once
 
@@ -84,5 +85,6 @@ CommandPtr setup_tune(CLI::App& app, std::string& progress);
 CommandPtr setup_bench(CLI::App& app);
 CommandPtr setup_compare(CLI::App& app, std::string& progress);
 CommandPtr setup_figures(CLI::App& app);
+CommandPtr setup_check_plugin(CLI::App& app);
 
 }  // namespace usv::cli

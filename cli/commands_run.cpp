@@ -25,7 +25,13 @@ namespace {
 template <class R>
 void print_family(const char* title, const R& reg) {
   std::printf("%s:\n", title);
-  for (const auto& [name, desc] : reg.list()) std::printf("  %-12s %s\n", name.c_str(), desc.c_str());
+  for (const auto& [name, desc] : reg.list()) {
+    const std::string origin = reg.origin(name);
+    if (origin == R::kBuiltIn)
+      std::printf("  %-12s %s\n", name.c_str(), desc.c_str());
+    else  // a type registered from outside the library says where it came from
+      std::printf("  %-12s %s [from %s]\n", name.c_str(), desc.c_str(), origin.c_str());
+  }
 }
 
 class ListCommand : public Command {

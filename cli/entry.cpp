@@ -11,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/entry.hpp"
+#include "cli/plugins.hpp"
 #include "core/data_dir.hpp"
 #include "core/interrupt.hpp"
 #include "core/io.hpp"
@@ -25,6 +26,12 @@ int usv::cli::run(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", kVersion);
   std::string progress_opt = "auto";
+  std::vector<std::string> plugin_paths;
+  app.add_option("--plugin", plugin_paths,
+                 "Load a plug-in (a shared object, docs/extending.md) before the subcommand; may be repeated")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->type_name("PATH.so");
 
   // In the order of `usvbench --help`.
   std::vector<CommandPtr> commands;
@@ -38,6 +45,7 @@ int usv::cli::run(int argc, char** argv) {
   commands.push_back(setup_bench(app));
   commands.push_back(setup_compare(app, progress_opt));
   commands.push_back(setup_figures(app));
+  commands.push_back(setup_check_plugin(app));
 
   try {
     app.parse(argc, argv);
@@ -51,6 +59,7 @@ int usv::cli::run(int argc, char** argv) {
   try {
     usv::set_progress_mode(usv::parse_progress_mode(progress_opt));
     usv::check_data_dir_override();  // a bad USVBENCH_DATA_DIR stops every command before it writes
+    for (const auto& p : plugin_paths) load_plugin(p);  // before the command reads a scenario
     for (const auto& c : commands)  // exactly one subcommand is parsed (require_subcommand(1))
       if (c->parsed()) return c->run();
   } catch (const usv::Interrupted& e) {

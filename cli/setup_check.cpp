@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "cli/plugins.hpp"
 #include "controllers/controller.hpp"
 #include "disturbances/disturbance.hpp"
 #include "experiments/exec/task_distributor.hpp"
@@ -76,6 +77,10 @@ void check_same_setup(const Command& c, int threads, const std::vector<std::stri
                                            names("disturbances", disturbance_registry()) + "; " +
                                            names("references", reference_registry()) + "; " +
                                            names("integrators", integrator_registry()));
+    // --plugin: every rank loaded the same files (by their bytes), in the same order.
+    std::string loaded;
+    for (const LoadedPlugin& p : loaded_plugins()) loaded += (loaded.empty() ? "" : "; ") + p.path + " " + file_digest(p.path);
+    items.emplace_back("the plug-in files (--plugin)", loaded.empty() ? "(none)" : loaded);
     // Every option but those that may differ per rank (threads) or that only rank 0 uses.
     for (const CLI::Option* o : c.sub->get_options()) {
       const std::string name = o->get_name();

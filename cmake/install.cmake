@@ -61,6 +61,22 @@ if(TARGET usvbench-mpi)
 endif()
 install(TARGETS usvbench_core EXPORT usvbenchTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+# The command line for a program of one's own (usvbench::cli: usv::cli::run of
+# cli/entry.hpp, libusvbench_cli.a with what it links) and the plug-in API
+# (usvbench::plugin: headers only, for a shared object loaded by --plugin;
+# docs/extending.md).
+set_target_properties(usvbench_cli PROPERTIES EXPORT_NAME cli)
+set_target_properties(usvbench_plugin_api PROPERTIES EXPORT_NAME plugin)
+set_property(TARGET usvbench_plugin_api APPEND PROPERTY INTERFACE_INCLUDE_DIRECTORIES
+             $<INSTALL_INTERFACE:${USV_INSTALL_INCLUDEDIR}>)
+set(USV_CLI_EXPORTED usvbench_cli usvbench_plugin_api)
+if(TARGET usvbench_bench)  # `usvbench bench` is part of the command line
+  list(APPEND USV_CLI_EXPORTED usvbench_bench usvbench_bench_states)
+endif()
+install(TARGETS ${USV_CLI_EXPORTED} EXPORT usvbenchTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+install(FILES cli/entry.hpp cli/plugin_api.hpp DESTINATION ${USV_INSTALL_INCLUDEDIR}/cli COMPONENT dev)
+install(FILES experiments/run/conformance.hpp DESTINATION ${USV_INSTALL_INCLUDEDIR}/experiments/run COMPONENT dev)
 # The headers of the library's folders. experiments/exec/mpi/ belongs to
 # usvbench-mpi, whose library is not installed.
 install(DIRECTORY core plants references disturbances controllers observers integrators analysis experiments

@@ -35,7 +35,7 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME usvbench)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "${USV_DEB_LIBS}python3, python3-numpy, python3-matplotlib")
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME usvbench-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-    "usvbench (= ${PROJECT_VERSION}), g++, cmake, libeigen3-dev, nlohmann-json3-dev, libnlopt-dev")
+    "usvbench (= ${PROJECT_VERSION}), g++, cmake, libeigen3-dev, nlohmann-json3-dev, libnlopt-dev, libcli11-dev")
 if(TARGET usvbench-mpi)
   list(APPEND CPACK_COMPONENTS_ALL mpi)
   set(CPACK_DEBIAN_MPI_PACKAGE_NAME usvbench-mpi)

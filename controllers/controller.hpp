@@ -1,8 +1,10 @@
-// Controller plug-in interface. A controller is const and a pure function of
-// (t, measured state, reference, disturbance estimate, its own state slice):
-// one instance serves every thread of a sweep. Its continuous-time states
-// (integrals, BINN activities, filters) are integrated by the simulator
-// together with the vessel.
+// Controller plug-in interface: what every controller has. A controller is
+// const and a pure function of (t, measured state, reference, disturbance
+// estimate, its own state slice): one instance serves every thread of a sweep.
+// Its continuous-time states (integrals, BINN activities, filters) are
+// integrated by the simulator together with the vessel. The controllers on
+// the paper's virtual law add its queries (VirtualLawQueries,
+// controllers/virtual_law_controller.hpp).
 #pragma once
 
 #include <memory>
@@ -18,6 +20,9 @@ namespace usv {
 
 class Disturbance;
 
+// What the scenario hands to every controller factory. `guidance` is the
+// scenario's virtual law (section `guidance`): read by the controllers on it
+// (VirtualLawController), ignored by any other.
 struct ControllerContext {
   VesselParams nominal;       // the model the controller is designed on
   VirtualLawParams guidance;  // the scenario's virtual law (section `guidance`)
@@ -42,20 +47,24 @@ class Controller {
   }
   virtual json to_json() const = 0;  // resolved parameters, including "type"
 
-  // The virtual law (eq. 8-11, 38) the controller tracks: the scenario's
-  // guidance, with the keys of guidance_overrides() taken from its own section.
-  virtual const VirtualLawGains& virtual_law_gains() const = 0;
-  // Keys of the controller section that override the scenario's guidance
-  // (k1, k2, D, eq38_cross_gains); empty when it follows the scenario's.
-  virtual std::vector<std::string> guidance_overrides() const = 0;
-  bool overrides_guidance() const { return !guidance_overrides().empty(); }
-
-  // Names of the extra internals written into ControlDiagnostics::extra[0..n-1]
-  // (at most ControlDiagnostics::kMaxExtra); recorded as trajectory columns.
+  // Named diagnostic channels: the controller's own internals it writes into
+  // ControlDiagnostics::extra[0..n-1] (at most ControlDiagnostics::kMaxExtra),
+  // in this order; recorded as trajectory columns.
   virtual std::vector<std::string> extra_diagnostic_names() const { return {}; }
+  // The quantities the run loop checks at every node: a run whose quantity is
+  // not finite has diverged. Each name is "s1" or "s2" (ControlDiagnostics::s1,
+  // s2: the sliding surfaces of a controller on the virtual law) or one of
+  // extra_diagnostic_names(); build_scenario rejects any other. Empty: only the
+  // command and the state derivative are checked (always).
+  virtual std::vector<std::string> divergence_quantities() const { return {}; }
 };
 
 using ControllerRegistry = Registry<Controller, ControllerContext>;
 const ControllerRegistry& controller_registry();
+// Adds a controller type from outside the library (docs/extending.md): before any run;
+// a name already registered is an InputError naming it. `origin` says where it
+// came from (shown by `usvbench list`), e.g. the program's or the plug-in's name.
+void register_controller(const std::string& name, const std::string& description, ControllerRegistry::Factory factory,
+                 const std::string& origin = "the program");
 
 }  // namespace usv

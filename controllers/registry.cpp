@@ -25,8 +25,10 @@ std::unique_ptr<Controller> make_ntsm(const json& j, const std::string& path, co
 }
 }  // namespace
 
-const ControllerRegistry& controller_registry() {
-  static const ControllerRegistry reg = [] {
+namespace {
+// The family's one registry: the built-in types on first use, then those registered from outside.
+ControllerRegistry& mutable_controller_registry() {
+  static ControllerRegistry reg = [] {
     ControllerRegistry r("controller");
     r.add("binn_ntsm", "proposed BINN-NTSM controller (eq. 27-43); derivatives binn|exact|filtered",
           [](const json& j, const std::string& path, const ControllerContext& ctx) {
@@ -45,6 +47,14 @@ const ControllerRegistry& controller_registry() {
     return r;
   }();
   return reg;
+}
+}  // namespace
+
+const ControllerRegistry& controller_registry() { return mutable_controller_registry(); }
+
+void register_controller(const std::string& name, const std::string& description, ControllerRegistry::Factory factory,
+                 const std::string& origin) {
+  mutable_controller_registry().add_external(name, description, std::move(factory), origin);
 }
 
 }  // namespace usv

@@ -15,12 +15,32 @@
 
 namespace usv {
 
+// The queries of a controller on the virtual law (eq. 8-11, 38).
+class VirtualLawQueries {
+ public:
+  virtual ~VirtualLawQueries() = default;
+  // The virtual law the controller tracks: the scenario's guidance, with the
+  // keys of guidance_overrides() taken from its own section.
+  virtual const VirtualLawGains& virtual_law_gains() const = 0;
+  // Keys of the controller section that override the scenario's guidance
+  // (k1, k2, D, eq38_cross_gains); empty when it follows the scenario's.
+  virtual std::vector<std::string> guidance_overrides() const = 0;
+  bool overrides_guidance() const { return !guidance_overrides().empty(); }
+};
+
+// The virtual-law queries of c; nullptr for a controller that is not on the virtual law.
+inline const VirtualLawQueries* virtual_law_of(const Controller& c) {
+  return dynamic_cast<const VirtualLawQueries*>(&c);
+}
+
 // Params: the controller's parameter section, with a `guidance` member (VirtualLawOverride).
 template <class Params>
-class VirtualLawController : public Controller {
+class VirtualLawController : public Controller, public VirtualLawQueries {
  public:
   const VirtualLawGains& virtual_law_gains() const override { return law_; }
   std::vector<std::string> guidance_overrides() const override { return p_.guidance.keys(); }
+  // The sliding surfaces diverge first when a gain makes the law overflow.
+  std::vector<std::string> divergence_quantities() const override { return {"s1", "s2"}; }
   const Params& params() const { return p_; }
 
  protected:

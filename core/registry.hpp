@@ -2,12 +2,19 @@
 // is a function-local static (e.g. controller_registry() in
 // controllers/registry.cpp) built with all its built-in plug-ins on first use:
 // thread-safe initialisation, and nothing depends on static self-registration,
-// which the linker may drop from a static library.
+// which the linker may drop from a static library. Code outside the library
+// adds its own types through the family's register_* function
+// (register_controller in controllers/controller.hpp, ...; docs/extending.md):
+// add_external refuses a name that is already taken and records where the
+// type came from. Registration happens before any run: it is serialised by a
+// mutex, but create() and list() do not lock, so no run may build a scenario
+// while a type is being registered.
 #pragma once
 
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -23,12 +30,27 @@ class Registry {
   struct Entry {
     std::string description;
     Factory factory;
+    std::string origin;  // "built-in", or who registered it (a plug-in's path, a program)
   };
+  static constexpr const char* kBuiltIn = "built-in";
 
   explicit Registry(std::string family) : family_(std::move(family)) {}
 
+  // A built-in type (the family's registry.cpp).
   void add(const std::string& name, std::string description, Factory f) {
-    entries_[name] = Entry{std::move(description), std::move(f)};
+    entries_[name] = Entry{std::move(description), std::move(f), kBuiltIn};
+  }
+
+  // A type from outside the library; a name already registered is an InputError naming it
+  // and where the first one came from. `origin` is shown by `usvbench list`.
+  void add_external(const std::string& name, std::string description, Factory f, std::string origin) {
+    static std::mutex mutex;  // one per family type; a registry itself stays movable
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (name.empty()) throw InputError(family_ + " type name: must not be empty");
+    if (!f) throw InputError(family_ + " type \"" + name + "\": no factory given");
+    if (auto it = entries_.find(name); it != entries_.end())
+      throw InputError("duplicate " + family_ + " type \"" + name + "\" (already registered by " + it->second.origin + ")");
+    entries_[name] = Entry{std::move(description), std::move(f), std::move(origin)};
   }
 
   // Builds from a section {"type": name, ...}; an unknown name lists the valid ones.
@@ -58,6 +80,11 @@ class Registry {
     return s;
   }
   bool contains(const std::string& name) const { return entries_.count(name) > 0; }
+  // Where a registered type came from (kBuiltIn for the library's own); "" if unknown.
+  std::string origin(const std::string& name) const {
+    auto e = entries_.find(name);
+    return e == entries_.end() ? std::string() : e->second.origin;
+  }
   const std::string& family() const { return family_; }
 
  private:

@@ -43,7 +43,7 @@ struct StepInfo {
   bool rate_saturated = false;       // an actuator rate limit was active (plants/actuator.hpp)
   bool b_guarded = false;            // the controller hit its |b| >= b_min guard
   bool command_finite = true;        // the commanded tau (before the limits) is finite
-  bool surfaces_finite = true;       // the controller's sliding surfaces s1, s2 are finite
+  bool surfaces_finite = true;       // the controller's divergence quantities are finite (s1, s2 on the virtual law)
 };
 
 // Receives a run's output samples (every simulation.output_interval) and its

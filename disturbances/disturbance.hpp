@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "core/registry.hpp"
 #include "core/types.hpp"
@@ -42,5 +43,10 @@ struct DisturbanceContext {
 };
 using DisturbanceRegistry = Registry<Disturbance, DisturbanceContext>;
 const DisturbanceRegistry& disturbance_registry();
+// Adds a disturbance type from outside the library (docs/extending.md): before any run;
+// a name already registered is an InputError naming it. `origin` says where it
+// came from (shown by `usvbench list`), e.g. the program's or the plug-in's name.
+void register_disturbance(const std::string& name, const std::string& description, DisturbanceRegistry::Factory factory,
+                 const std::string& origin = "the program");
 
 }  // namespace usv

@@ -5,8 +5,10 @@
 
 namespace usv {
 
-const DisturbanceRegistry& disturbance_registry() {
-  static const DisturbanceRegistry reg = [] {
+namespace {
+// The family's one registry: the built-in types on first use, then those registered from outside.
+DisturbanceRegistry& mutable_disturbance_registry() {
+  static DisturbanceRegistry reg = [] {
     DisturbanceRegistry r("disturbance");
     r.add("none", "no disturbance", [](const json& j, const std::string& path, const DisturbanceContext&) {
       ParamReader rd(j, path);
@@ -38,6 +40,14 @@ const DisturbanceRegistry& disturbance_registry() {
     return r;
   }();
   return reg;
+}
+}  // namespace
+
+const DisturbanceRegistry& disturbance_registry() { return mutable_disturbance_registry(); }
+
+void register_disturbance(const std::string& name, const std::string& description, DisturbanceRegistry::Factory factory,
+                 const std::string& origin) {
+  mutable_disturbance_registry().add_external(name, description, std::move(factory), origin);
 }
 
 }  // namespace usv

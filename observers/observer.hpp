@@ -40,5 +40,10 @@ class Observer {
 
 using ObserverRegistry = Registry<Observer, ObserverContext>;
 const ObserverRegistry& observer_registry();
+// Adds a observer type from outside the library (docs/extending.md): before any run;
+// a name already registered is an InputError naming it. `origin` says where it
+// came from (shown by `usvbench list`), e.g. the program's or the plug-in's name.
+void register_observer(const std::string& name, const std::string& description, ObserverRegistry::Factory factory,
+                 const std::string& origin = "the program");
 
 }  // namespace usv

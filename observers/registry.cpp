@@ -13,8 +13,10 @@ void no_keys(const json& j, const std::string& path) {
 }
 }  // namespace
 
-const ObserverRegistry& observer_registry() {
-  static const ObserverRegistry reg = [] {
+namespace {
+// The family's one registry: the built-in types on first use, then those registered from outside.
+ObserverRegistry& mutable_observer_registry() {
+  static ObserverRegistry reg = [] {
     ObserverRegistry r("observer");
     r.add("neso", "nonlinear extended state observer (eq. 16-19)",
           [](const json& j, const std::string& path, const ObserverContext& ctx) {
@@ -41,6 +43,14 @@ const ObserverRegistry& observer_registry() {
     return r;
   }();
   return reg;
+}
+}  // namespace
+
+const ObserverRegistry& observer_registry() { return mutable_observer_registry(); }
+
+void register_observer(const std::string& name, const std::string& description, ObserverRegistry::Factory factory,
+                 const std::string& origin) {
+  mutable_observer_registry().add_external(name, description, std::move(factory), origin);
 }
 
 }  // namespace usv

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "core/registry.hpp"
 #include "core/types.hpp"
@@ -22,5 +23,10 @@ class Reference {
 struct NoContext {};
 using ReferenceRegistry = Registry<Reference, NoContext>;
 const ReferenceRegistry& reference_registry();
+// Adds a reference type from outside the library (docs/extending.md): before any run;
+// a name already registered is an InputError naming it. `origin` says where it
+// came from (shown by `usvbench list`), e.g. the program's or the plug-in's name.
+void register_reference(const std::string& name, const std::string& description, ReferenceRegistry::Factory factory,
+                 const std::string& origin = "the program");
 
 }  // namespace usv

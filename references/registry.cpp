@@ -5,8 +5,10 @@
 
 namespace usv {
 
-const ReferenceRegistry& reference_registry() {
-  static const ReferenceRegistry reg = [] {
+namespace {
+// The family's one registry: the built-in types on first use, then those registered from outside.
+ReferenceRegistry& mutable_reference_registry() {
+  static ReferenceRegistry reg = [] {
     ReferenceRegistry r("reference");
     r.add("straight", "x_d = x0 + a t, y_d = y0 + b t (section 4.1)",
           [](const json& j, const std::string& path, const NoContext&) {
@@ -29,6 +31,14 @@ const ReferenceRegistry& reference_registry() {
     return r;
   }();
   return reg;
+}
+}  // namespace
+
+const ReferenceRegistry& reference_registry() { return mutable_reference_registry(); }
+
+void register_reference(const std::string& name, const std::string& description, ReferenceRegistry::Factory factory,
+                 const std::string& origin) {
+  mutable_reference_registry().add_external(name, description, std::move(factory), origin);
 }
 
 }  // namespace usv

@@ -31,3 +31,22 @@ endif()
 set_source_files_properties(test_paths.cpp PROPERTIES COMPILE_DEFINITIONS "${USV_TEST_PATHS}")
 # cmake --install, find_package(usvbench) and cpack -G DEB (tests/install/).
 add_subdirectory(install)
+
+# Plug-ins for --plugin and check-plugin (tests/plugin_cli_test.cpp): the example
+# of examples/out_of_tree_controller built here against the source tree, and the
+# variants of tests/plugins/test_plugin.cpp. Headers only (usvbench_plugin_api).
+set(USV_EXAMPLE_DIR ${PROJECT_SOURCE_DIR}/examples/out_of_tree_controller)
+add_library(los_pid_plugin MODULE ${USV_EXAMPLE_DIR}/plugin.cpp ${USV_EXAMPLE_DIR}/los_pid.cpp)
+target_link_libraries(los_pid_plugin PRIVATE usvbench_plugin_api)
+target_compile_options(los_pid_plugin PRIVATE ${USV_WARNINGS})
+foreach(v 1 2 3 4 5 6 7)
+  add_library(test_plugin_${v} MODULE plugins/test_plugin.cpp ${USV_EXAMPLE_DIR}/los_pid.cpp)
+  target_compile_definitions(test_plugin_${v} PRIVATE PLUGIN_VARIANT=${v})
+  target_include_directories(test_plugin_${v} PRIVATE ${USV_EXAMPLE_DIR})
+  target_link_libraries(test_plugin_${v} PRIVATE usvbench_plugin_api)
+  target_compile_options(test_plugin_${v} PRIVATE ${USV_WARNINGS})
+  add_dependencies(usvbench_tests test_plugin_${v})
+endforeach()
+add_dependencies(usvbench_tests los_pid_plugin)
+set_property(SOURCE test_paths.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             USV_TEST_PLUGIN_DIR="$<TARGET_FILE_DIR:los_pid_plugin>")

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <functional>
 
+#include "controllers/virtual_law_controller.hpp"
 #include "controllers/binn_ntsm.hpp"
 #include "controllers/nftsm.hpp"
 #include "controllers/smc.hpp"
@@ -33,7 +34,7 @@ SurfaceValues surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
   const auto& sc = loop.scenario();
   const auto& m = sc.nominal;
   const VesselState vs = vessel_state(x);
-  const VirtualLaw w = virtual_law(sc.controller->virtual_law_gains(), vs, sc.reference->eval(t));
+  const VirtualLaw w = virtual_law(virtual_law_of(*sc.controller)->virtual_law_gains(), vs, sc.reference->eval(t));
   const Vec3 d = sc.disturbance->eval(t);
   const double u = vs.nu[0], v = vs.nu[1], r = vs.nu[2];
   const double v_dot = (-m.m11 * u * r - m.d22 * v + d[1]) / m.m22;

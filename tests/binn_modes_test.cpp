@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "controllers/virtual_law_controller.hpp"
 #include "analysis/metrics.hpp"
 #include "controllers/binn_ntsm.hpp"
 #include "core/math.hpp"
@@ -61,7 +62,7 @@ TEST(BinnModes, SurgeLawDiffersFromExactOnlyByTheBinnSubstitution) {
     ControlDiagnostics g1, g2;
     const Vec3 tb = binn.controller->compute(t, x, ref, est, xc, d1, g1);
     const Vec3 te = exact.controller->compute(t, x, ref, est, xc, d2, g2);
-    const VirtualLaw w = virtual_law(c->virtual_law_gains(), x, ref);
+    const VirtualLaw w = virtual_law(virtual_law_of(*c)->virtual_law_gains(), x, ref);
     const double Xu_dot = shunting_rate(P.A1, P.B1, P.D1, xc[1], w.alpha_u);
     EXPECT_NEAR(tb[0] - te[0], binn.nominal.m11 * (Xu_dot - w.alpha_u_dot), 1e-6 * (1 + std::fabs(tb[0])));
     EXPECT_DOUBLE_EQ(d1[1], Xu_dot);  // the BINN state integrates eq. 29
@@ -146,7 +147,7 @@ TEST(BinnModes, SteadyStartPutsTheNeuronsAtTheSteadyStateOfTheInitialInput) {
   const auto& P = c->params();
   ClosedLoop loop(sc);
   const StateVec x = loop.initial_state();
-  const VirtualLaw w = virtual_law(c->virtual_law_gains(), vessel_state(x), sc.reference->eval(0));
+  const VirtualLaw w = virtual_law(virtual_law_of(*c)->virtual_law_gains(), vessel_state(x), sc.reference->eval(0));
   EXPECT_DOUBLE_EQ(x[7], shunting_steady_state(P.A1, P.B1, P.D1, w.alpha_u));
   EXPECT_DOUBLE_EQ(x[8], shunting_steady_state(P.A2, P.B2, P.D2, w.omega));
   EXPECT_NEAR(shunting_rate(P.A1, P.B1, P.D1, x[7], w.alpha_u), 0.0, 1e-12);
@@ -184,7 +185,7 @@ TEST(BinnModes, BoundaryLayerIsTheQuotientWithinAnUlpAndExactForASubnormalDelta)
   VesselState x;
   x.eta = {3.0, -2.0, 0.2};
   const RefPoint ref = sc.reference->eval(5.0);
-  x.nu = {virtual_law(c->virtual_law_gains(), x, ref).alpha_u, 0.1, 0.01};
+  x.nu = {virtual_law(virtual_law_of(*c)->virtual_law_gains(), x, ref).alpha_u, 0.1, 0.01};
   const DisturbanceEstimate est;
   double xc[3] = {0.0, 0.5, 0.2}, xc_dot[3];
   ControlDiagnostics d;

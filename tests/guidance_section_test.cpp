@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/virtual_law_controller.hpp"
 #include "experiments/sim/scenario.hpp"
 #include "test_util.hpp"
 
@@ -48,8 +49,8 @@ TEST(GuidanceSection, EveryControllerTypeInheritsTheScenarioGuidance) {
   for (const char* type : {"binn_ntsm", "ntsm", "smc", "nftsm"}) {
     const Scenario s = build_scenario(
         test::with(test::paper_scenario("paper_circle"), {std::string("controller.type=") + type}));
-    EXPECT_FALSE(s.controller->overrides_guidance()) << type;
-    const VirtualLawGains& g = s.controller->virtual_law_gains();
+    EXPECT_FALSE(virtual_law_of(*s.controller)->overrides_guidance()) << type;
+    const VirtualLawGains& g = virtual_law_of(*s.controller)->virtual_law_gains();
     EXPECT_EQ(g.k1, 1.6) << type;  // paper_circle.json guidance
     EXPECT_EQ(g.k2, 2.0) << type;
     EXPECT_EQ(g.D, 10.0) << type;
@@ -61,17 +62,17 @@ TEST(GuidanceSection, EveryControllerTypeInheritsTheScenarioGuidance) {
 TEST(GuidanceSection, AControllerLevelOverrideIsAppliedReportedAndKeptInTheResolvedSection) {
   const json j = test::with(test::paper_scenario("paper_circle"), {"controller.type=smc", "controller.k1=2.5"});
   const Scenario s = build_scenario(j);
-  EXPECT_TRUE(s.controller->overrides_guidance());
-  EXPECT_EQ(s.controller->guidance_overrides(), std::vector<std::string>{"k1"});
-  EXPECT_EQ(s.controller->virtual_law_gains().k1, 2.5);
-  EXPECT_EQ(s.controller->virtual_law_gains().k2, 2.0);  // the rest from the scenario
+  EXPECT_TRUE(virtual_law_of(*s.controller)->overrides_guidance());
+  EXPECT_EQ(virtual_law_of(*s.controller)->guidance_overrides(), std::vector<std::string>{"k1"});
+  EXPECT_EQ(virtual_law_of(*s.controller)->virtual_law_gains().k1, 2.5);
+  EXPECT_EQ(virtual_law_of(*s.controller)->virtual_law_gains().k2, 2.0);  // the rest from the scenario
   const json res = s.resolved();
   EXPECT_EQ(res["controller"]["k1"].get<double>(), 2.5);
   EXPECT_FALSE(res["controller"].contains("k2"));
   EXPECT_EQ(res["guidance"]["k1"].get<double>(), 1.6);  // the scenario's own guidance is unchanged
   const Scenario again = build_scenario(res);
-  EXPECT_EQ(again.controller->guidance_overrides(), std::vector<std::string>{"k1"});
-  EXPECT_EQ(again.controller->virtual_law_gains().k1, 2.5);
+  EXPECT_EQ(virtual_law_of(*again.controller)->guidance_overrides(), std::vector<std::string>{"k1"});
+  EXPECT_EQ(virtual_law_of(*again.controller)->virtual_law_gains().k1, 2.5);
 }
 
 TEST(GuidanceSection, AnOverrideObeysTheSameRulesNamingTheControllerKey) {

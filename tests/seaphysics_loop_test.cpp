@@ -36,8 +36,6 @@ class ProbeController final : public Controller {
     return command_(t);
   }
   json to_json() const override { return {{"type", "probe"}}; }
-  const VirtualLawGains& virtual_law_gains() const override { return gains_; }
-  std::vector<std::string> guidance_overrides() const override { return {}; }
   struct Seen {
     double t;
     VesselState x;
@@ -46,7 +44,6 @@ class ProbeController final : public Controller {
 
  private:
   std::function<Vec3(double)> command_;
-  VirtualLawGains gains_;
 };
 
 struct Recorder final : SampleSink {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/virtual_law_controller.hpp"
 #include "experiments/reproduce/reproduce.hpp"
 #include "experiments/sim/scenario.hpp"
 #include "experiments/sweep/sweep.hpp"
@@ -63,7 +64,7 @@ Probe probe(const Scenario& sc, const std::vector<Point>& pts) {
     c.compute(p.t, p.x, p.ref, est, xc.data(), xc_dot.data(), d);
     pr.alpha_u.push_back(d.alpha_u);
     pr.alpha_v.push_back(d.alpha_v);
-    pr.omega.push_back(virtual_law(c.virtual_law_gains(), p.x, p.ref).omega);
+    pr.omega.push_back(virtual_law(virtual_law_of(c)->virtual_law_gains(), p.x, p.ref).omega);
   }
   return pr;
 }
@@ -107,7 +108,7 @@ TEST(SharedGuidance, EveryReproductionConfigurationOfAScenarioTracksTheSameVirtu
     expect_eq11(ref, pts, test::paper_scenario(file.at(name))["guidance"], name);
     for (const auto& r : runs) {
       const Scenario sc = build_scenario(r.spec);
-      EXPECT_FALSE(sc.controller->overrides_guidance()) << name << "/" << r.config;
+      EXPECT_FALSE(virtual_law_of(*sc.controller)->overrides_guidance()) << name << "/" << r.config;
       const Probe pr = probe(sc, pts);
       if (r.config == "binn_ntsm-paper_literal") {
         // The one intended variant: the printed eq. 38 (k1, k2 swapped in the
@@ -147,7 +148,7 @@ TEST(SharedGuidance, EveryConfigurationOfBothShippedSweepsTracksTheSameVirtualLa
     ASSERT_GE(sw.configs.size(), 4u) << f;
     EXPECT_EQ(sweep_mismatches(sw), std::vector<std::string>{}) << f;
     for (std::size_t c = 0; c < sw.configs.size(); ++c)
-      EXPECT_FALSE(build_scenario(configured_scenario(sw, draw_run(sw, 0), c)).controller->overrides_guidance())
+      EXPECT_FALSE(virtual_law_of(*build_scenario(configured_scenario(sw, draw_run(sw, 0), c)).controller)->overrides_guidance())
           << f << " " << sw.configs[c].name;
   }
 }
@@ -162,7 +163,7 @@ TEST(SharedGuidance, AConfigurationWithAnExplicitOverrideIsDetectedAsDiffering) 
   EXPECT_NE(std::find(mism.begin(), mism.end(), "smc_own_k1.omega"), mism.end());
   for (const auto& m : mism) EXPECT_EQ(m.rfind("smc_own_k1.", 0), 0u) << m;  // only the overriding one
   const Scenario sc = build_scenario(configured_scenario(sw, draw_run(sw, 0), sw.configs.size() - 1));
-  EXPECT_EQ(sc.controller->guidance_overrides(), std::vector<std::string>{"k1"});
+  EXPECT_EQ(virtual_law_of(*sc.controller)->guidance_overrides(), std::vector<std::string>{"k1"});
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "controllers/virtual_law_controller.hpp"
 #include "controllers/binn_ntsm.hpp"
 #include "core/math.hpp"
 #include "experiments/sim/closed_loop.hpp"
@@ -29,7 +30,7 @@ SurfaceValues surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
   const auto* c = dynamic_cast<const BinnNtsm*>(sc.controller.get());
   const VesselState vs = vessel_state(x);
   const RefPoint ref = sc.reference->eval(t);
-  const VirtualLaw w = virtual_law(c->virtual_law_gains(), vs, ref);
+  const VirtualLaw w = virtual_law(virtual_law_of(*c)->virtual_law_gains(), vs, ref);
   const Vec3 d = sc.disturbance->eval(t);
   const double u = vs.nu[0], v = vs.nu[1], r = vs.nu[2];
   const double v_dot = (-m.m11 * u * r - m.d22 * v + d[1]) / m.m22;

@@ -6,6 +6,7 @@
 namespace usv::test {
 const char* source_dir();       // the source tree
 const char* usvbench_binary();  // build/usvbench
+const char* plugin_dir();       // the test plug-ins (tests/plugins/, examples/out_of_tree_controller/)
 #ifdef USVBENCH_HAVE_MPI
 const char* usvbench_mpi_binary();  // build/usvbench-mpi
 const char* mpirun();

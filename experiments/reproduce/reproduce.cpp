@@ -13,6 +13,7 @@
 
 #include "analysis/claims.hpp"
 #include "analysis/report.hpp"
+#include "controllers/virtual_law_controller.hpp"
 #include "core/interrupt.hpp"
 #include "experiments/io/figures.hpp"
 #include "experiments/reproduce/claim_robustness.hpp"
@@ -168,7 +169,8 @@ void write_report(const std::string& dir, const std::vector<ReproductionRun>& pl
     std::string over;
     for (const auto& run : plan) {
       const Scenario sc = build_scenario(run.spec);
-      for (const auto& k : sc.controller->guidance_overrides())
+      const VirtualLawQueries* law = virtual_law_of(*sc.controller);
+      for (const auto& k : law ? law->guidance_overrides() : std::vector<std::string>{})
         over += (over.empty() ? "" : ", ") + run.scenario + "/" + run.config + " (" + k + ")";
     }
     r.paragraph(over.empty() ? "Every configuration follows its scenario's virtual law (the `guidance` section: k1, k2, "

@@ -3,10 +3,21 @@
 #include <cmath>
 
 namespace usv {
+namespace {
+// "s1 or s2": the divergence quantities as the controller declares them.
+std::string divergence_names(const Controller& c) {
+  std::string s;
+  for (const auto& q : c.divergence_quantities()) s += (s.empty() ? "" : " or ") + q;
+  return s;
+}
+}  // namespace
 
 ClosedLoop::ClosedLoop(const Scenario& s)
     : s_(s), vessel_(s.vessel), sea_(s), nc_(s.controller->state_size()), no_(s.observer->state_size()),
-      n_(6 + nc_ + no_ + sea_.actuator_states()) {}
+      n_(6 + nc_ + no_ + sea_.actuator_states()),
+      divergence_mask_(divergence_mask(*s.controller)),
+      divergence_what_((divergence_mask_ == 3u ? "sliding surface " : "controller quantity ") +
+                       divergence_names(*s.controller) + " is not finite") {}
 
 StateVec ClosedLoop::initial_state() const {
   StateVec x = StateVec::Zero(n_);
@@ -65,7 +76,7 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
   s_.observer->evaluate(t, y, xo, est, xo_dot);
   // Recorded: the diagnostics straight into the record, from a fresh one (a
   // controller writes only its own extras). Otherwise into a fresh record of
-  // this frame: a node reads only ue, ve, s1, s2 and b_guarded.
+  // this frame: a node reads only ue, ve, b_guarded and the divergence quantities.
   ControlDiagnostics local;
   if (rec) rec->diag = ControlDiagnostics{};
   ControlDiagnostics& diag = rec ? rec->diag : local;
@@ -85,7 +96,7 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
     info->b_guarded = diag.b_guarded;
     info->command_finite = tau_cmd.allFinite();
     // A surface can overflow while sat() keeps the command finite (|ue|^(p1/q1) for a huge p1/q1).
-    info->surfaces_finite = std::isfinite(diag.s1) && std::isfinite(diag.s2);
+    info->surfaces_finite = quantities_finite(diag);
   }
   if (rec) {
     rec->t = t;

@@ -3,10 +3,12 @@
 // (as Simulink does). Immutable; derivative() allocates nothing.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "core/sample.hpp"
 #include "experiments/sim/scenario.hpp"
@@ -74,6 +76,17 @@ class ClosedLoop {
                         StepInfo* info = nullptr) const;  // reads in.tau_d
 
   const Scenario& scenario() const { return s_; }
+  // The controller's divergence quantities in `diag` are all finite (Controller::divergence_quantities).
+  bool quantities_finite(const ControlDiagnostics& diag) const {
+    if (divergence_mask_ == 3u) return std::isfinite(diag.s1) && std::isfinite(diag.s2);  // the virtual law's
+    bool ok = !(divergence_mask_ & 1u) || std::isfinite(diag.s1);
+    ok = ok && (!(divergence_mask_ & 2u) || std::isfinite(diag.s2));
+    for (int i = 0; i < ControlDiagnostics::kMaxExtra; ++i)
+      ok = ok && (!(divergence_mask_ & (4u << i)) || std::isfinite(diag.extra[i]));
+    return ok;
+  }
+  // The divergence reason of a node whose quantities are not finite.
+  const std::string& divergence_what() const { return divergence_what_; }
 
  private:
   // vs = vessel_state(x), formed once by the caller (a node uses it twice).
@@ -121,6 +134,8 @@ class ClosedLoop {
   Vessel vessel_;
   SeaLoop sea_;
   int nc_, no_, n_;
+  unsigned divergence_mask_;    // divergence_mask(controller): the quantities a node checks
+  std::string divergence_what_;  // how the divergence reason names them
 };
 
 // The time inputs of the latest distinct time, for one run (one thread): RK4's

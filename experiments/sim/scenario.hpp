@@ -106,6 +106,13 @@ struct Scenario {
 // Builds and validates; throws InputError naming the key on bad input.
 Scenario build_scenario(const json& j);
 
+// The controller's divergence quantities (Controller::divergence_quantities) as
+// a mask: bit 0 = ControlDiagnostics::s1, bit 1 = s2, bit 2 + i = extra[i].
+// A name that is neither s1, s2 nor one of its extra_diagnostic_names() is an
+// InputError naming the controller type; so is a controller that declares
+// more extra channels than ControlDiagnostics::kMaxExtra.
+unsigned divergence_mask(const Controller& c);
+
 // Reads a JSON file; malformed JSON is an InputError with file, line and column.
 json load_json_file(const std::string& path);
 

@@ -31,9 +31,9 @@ void mark_diverged(RunStatus& st, double t, std::string why) {
 
 // A node whose command, derivative or sliding surfaces are not finite: out of
 // line and cold, so that the node check stays a few instructions in the loop.
-[[gnu::cold]] [[gnu::noinline]] void mark_node_diverged(RunStatus& st, double t, bool surfaces_only) {
-  mark_diverged(st, t, surfaces_only ? "sliding surface s1 or s2 is not finite"
-                                     : "control input or state derivative is not finite");
+[[gnu::cold]] [[gnu::noinline]] void mark_node_diverged(RunStatus& st, double t, bool surfaces_only,
+                                                        const ClosedLoop& loop) {
+  mark_diverged(st, t, surfaces_only ? loop.divergence_what() : "control input or state derivative is not finite");
 }
 
 // How the closed loop is evaluated: the system the integrator advances, the
@@ -231,7 +231,7 @@ RunStatus run_simulation(const Scenario& s, SampleSink& sink, const ProgressFn& 
       const bool record = out.pending() && out.time() == t;
       mdl.node(t, x, f, info, record ? &smp : nullptr, stp.finished());
       if (!(info.command_finite & info.surfaces_finite) || !all_finite(f)) {
-        mark_node_diverged(st, t, info.command_finite && all_finite(f));
+        mark_node_diverged(st, t, info.command_finite && all_finite(f), loop);
         return false;
       }
       st.t_end = t;

@@ -21,3 +21,8 @@ add_test(NAME Install.DebianPackageRuns COMMAND bash ${USV_INSTALL_TESTS}/deb_te
                  ${PROJECT_BINARY_DIR})
 set_tests_properties(Install.PrefixRunsReproduceMontecarloTune Install.ConsumerFindsPackage
                      Install.DebianPackageRuns PROPERTIES TIMEOUT 600 LABELS install)
+# examples/out_of_tree_controller against the prefix: plug-in and own program (docs/extending.md).
+add_test(NAME Install.OutOfTreeExampleRunsAsPluginAndProgram
+         COMMAND bash ${USV_INSTALL_TESTS}/example_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${USV_CONSUMER_ARGS})
+set_tests_properties(Install.OutOfTreeExampleRunsAsPluginAndProgram PROPERTIES TIMEOUT 900 LABELS install)

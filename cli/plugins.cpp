@@ -1,0 +1,131 @@
+// The plug-in loader: checks the file, dlopen(RTLD_NOW | RTLD_LOCAL), reads the
+// API version before it calls anything, collects the plug-in's types and
+// registers them only when all of them can be (cli/plugins.hpp).
+#include "cli/plugins.hpp"
+
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <exception>
+#include <functional>
+#include <set>
+
+#include "cli/plugin_api.hpp"
+
+namespace usv::cli {
+namespace {
+
+std::vector<LoadedPlugin>& plugins() {
+  static std::vector<LoadedPlugin> p;
+  return p;
+}
+
+[[noreturn]] void refuse(const std::string& path, const std::string& why) {
+  throw InputError("plug-in " + path + ": " + why);  // InputError escapes non-printable bytes
+}
+
+// The file is a readable regular file that starts with the ELF magic.
+void check_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) refuse(path, std::string("cannot be read (") + std::strerror(errno) + ")");
+  if (!S_ISREG(st.st_mode)) refuse(path, "is not a regular file");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) refuse(path, std::string("cannot be read (") + std::strerror(errno) + ")");
+  unsigned char magic[4] = {0, 0, 0, 0};
+  const ssize_t n = ::read(fd, magic, sizeof magic);
+  ::close(fd);
+  if (n != 4 || std::memcmp(magic, "\x7f" "ELF", 4) != 0) refuse(path, "is not a shared object (no ELF header)");
+}
+
+// Collects the types; each add also records its registration for the commit.
+class Collector final : public PluginRegistrar {
+ public:
+  explicit Collector(std::string origin) : origin_(std::move(origin)) {}
+  void add_controller(const std::string& n, const std::string& d, ControllerRegistry::Factory f) override {
+    add("controller", n, controller_registry().contains(n), controller_registry().origin(n),
+        [=] { register_controller(n, d, f, origin_); });
+  }
+  void add_observer(const std::string& n, const std::string& d, ObserverRegistry::Factory f) override {
+    add("observer", n, observer_registry().contains(n), observer_registry().origin(n),
+        [=] { register_observer(n, d, f, origin_); });
+  }
+  void add_reference(const std::string& n, const std::string& d, ReferenceRegistry::Factory f) override {
+    add("reference", n, reference_registry().contains(n), reference_registry().origin(n),
+        [=] { register_reference(n, d, f, origin_); });
+  }
+  void add_disturbance(const std::string& n, const std::string& d, DisturbanceRegistry::Factory f) override {
+    add("disturbance", n, disturbance_registry().contains(n), disturbance_registry().origin(n),
+        [=] { register_disturbance(n, d, f, origin_); });
+  }
+
+  std::vector<std::string> types, problems;
+  std::vector<std::function<void()>> commits;
+
+ private:
+  void add(const char* family, const std::string& name, bool taken, const std::string& by, std::function<void()> c) {
+    const std::string type = std::string(family) + " " + name;
+    if (name.empty())
+      problems.push_back("an empty " + std::string(family) + " type name");
+    else if (taken)
+      problems.push_back("duplicate " + std::string(family) + " type \"" + name + "\" (already registered by " + by + ")");
+    else if (!seen_.insert(type).second)
+      problems.push_back("duplicate " + std::string(family) + " type \"" + name + "\" (added twice by this plug-in)");
+    types.push_back(type);
+    commits.push_back(std::move(c));
+  }
+  std::string origin_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace
+
+void load_plugin(const std::string& path) {
+  check_file(path);
+  // A name without a slash would be searched for on the library path: load the file named.
+  const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
+  void* h = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!h) {
+    const char* e = ::dlerror();
+    refuse(path, std::string("cannot be loaded: ") + (e ? e : "unknown dlopen error"));
+  }
+  struct Closer {  // a refused plug-in is unloaded again
+    void* h;
+    bool keep = false;
+    ~Closer() {
+      if (!keep) ::dlclose(h);
+    }
+  } closer{h};
+  const auto* version = static_cast<const int*>(::dlsym(h, USVBENCH_PLUGIN_VERSION_SYMBOL));
+  if (!version) refuse(path, "has no symbol " USVBENCH_PLUGIN_VERSION_SYMBOL " (not a usvbench plug-in?)");
+  if (*version != kPluginApiVersion)
+    refuse(path, "was built against plug-in API version " + std::to_string(*version) + ", this usvbench has version " +
+                     std::to_string(kPluginApiVersion) + "; rebuild it against this usvbench");
+  using RegisterFn = int (*)(PluginRegistrar&, int);
+  void* sym = ::dlsym(h, USVBENCH_PLUGIN_REGISTER_SYMBOL);
+  if (!sym) refuse(path, "has no symbol " USVBENCH_PLUGIN_REGISTER_SYMBOL);
+  RegisterFn reg;
+  static_assert(sizeof reg == sizeof sym, "function and object pointers differ in size");
+  std::memcpy(&reg, &sym, sizeof reg);
+
+  Collector c("plug-in " + path);
+  int rc = 0;
+  try {
+    rc = reg(c, kPluginApiVersion);
+  } catch (const std::exception& e) {
+    refuse(path, std::string("its registration failed: ") + e.what());
+  }
+  if (rc != 0) refuse(path, "its registration function returned " + std::to_string(rc));
+  if (!c.problems.empty()) refuse(path, c.problems.front() + "; nothing of it is registered");
+  if (c.types.empty()) refuse(path, "registered no type");
+  for (auto& commit : c.commits) commit();
+  closer.keep = true;  // its factories and vtables live in it until the process ends
+  plugins().push_back({path, c.types});
+}
+
+const std::vector<LoadedPlugin>& loaded_plugins() { return plugins(); }
+
+}  // namespace usv::cli

@@ -1,0 +1,24 @@
+// Loading `--plugin PATH.so` (cli/plugin_api.hpp, docs/extending.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace usv::cli {
+
+struct LoadedPlugin {
+  std::string path;                // as given on the command line
+  std::vector<std::string> types;  // "controller los_pid", ... in registration order
+};
+
+// Loads the plug-in at `path` and registers its types. Every failure is an
+// InputError "plug-in PATH: REASON" (unreadable, not a shared object, a symbol
+// it needs that the executable does not have, no or another API version, no
+// registration function, a refusal, a duplicate type name); nothing is
+// registered then.
+void load_plugin(const std::string& path);
+
+// The plug-ins loaded so far, in loading order.
+const std::vector<LoadedPlugin>& loaded_plugins();
+
+}  // namespace usv::cli
