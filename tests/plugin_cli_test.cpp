@@ -63,7 +63,8 @@ TEST_F(PluginCli, ThePluginHoldsNoCopyOfTheLibrary) {
 // the disturbance 1e2 sin(0.1 t) N drives), e_psi_max = tau_dr_max / (m33 kp_psi)
 // (the heading error 1e4 (sin 0.5t + cos 0.3t) N m leaves, |.| <= 2e4). Required:
 // |e| below ten times that over 75-100 s, after the transient (rate U / Delta
-// = 0.33 1/s from e(0) = 24.9 m), and the diagnostic channel e_ct equal to it.
+// = 0.25 1/s from e(0) = 24.9 m), and the diagnostic channel e_ct equal to it.
+// Defaults: Delta = 40 m, kp_psi = 1 1/s^2 (examples/out_of_tree_controller/los_pid.hpp).
 TEST_F(PluginCli, LosPidTracksThePaperStraightPath) {
   const fs::path out = root_ / "los";
   const CliResult r = run({"--plugin", plugin("los_pid_plugin"), "simulate", paper("paper_straight"), "--set",
@@ -77,7 +78,7 @@ TEST_F(PluginCli, LosPidTracksThePaperStraightPath) {
   auto col = [&](const std::string& n) { return std::find(cols.begin(), cols.end(), n) - cols.begin(); };
   const auto it = col("t"), ix = col("x"), iy = col("y"), ie = col("e_ct");
   ASSERT_LT(static_cast<std::size_t>(ie), cols.size()) << "no e_ct column";
-  const double delta = 30.0, U = std::sqrt(101.0), v_max = 1e2 / 1.47e5, epsi_max = 2e4 / (6.36e7 * 0.25);
+  const double delta = 40.0, U = std::sqrt(101.0), v_max = 1e2 / 1.47e5, epsi_max = 2e4 / (6.36e7 * 1.0);
   const double bound = 10 * delta * (v_max / U + epsi_max);
   double worst = 0, e0 = 0;
   int n = 0;

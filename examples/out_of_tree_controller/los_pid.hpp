@@ -24,13 +24,13 @@
 namespace los_pid {
 
 struct Params {
-  double lookahead = 30.0;  // Delta, m
+  double lookahead = 40.0;  // Delta, m
   double k_s = 0.1;         // along-track speed gain, 1/s
   double u_max = 20.0;      // m/s
   double kp_u = 0.5;        // 1/s
   double ki_u = 0.05;       // 1/s^2
-  double kp_psi = 0.25;     // 1/s^2 (natural frequency 0.5 rad/s)
-  double kd_psi = 1.0;      // 1/s (damping ratio 1)
+  double kp_psi = 1.0;      // 1/s^2 (natural frequency 1 rad/s)
+  double kd_psi = 2.0;      // 1/s (damping ratio 1)
   double ki_psi = 0.01;     // 1/s^3
 
   template <class Self, class V>

@@ -48,10 +48,13 @@ double final_wait(int rank, int rc) {
 }
 
 bool distributed_command(int argc, char** argv) {
-  if (argc < 2) return false;
-  const std::string cmd = argv[1];
+  int first = 1;  // the subcommand, after the global options (--plugin PATH, --plugin=PATH)
+  while (first < argc && std::strncmp(argv[first], "--plugin", 8) == 0)
+    first += std::strcmp(argv[first], "--plugin") == 0 ? 2 : 1;
+  if (first >= argc) return false;
+  const std::string cmd = argv[first];
   if (cmd != "montecarlo" && cmd != "tune" && cmd != "compare") return false;
-  for (int i = 2; i < argc; ++i)
+  for (int i = first + 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--replay") == 0 || std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0)
       return false;
   return true;
