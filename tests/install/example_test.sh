@@ -49,14 +49,15 @@ cmake -S "$TMP/example" -B "$TMP/b" $args >configure.log 2>&1 || { cat configure
 cmake --build "$TMP/b" -j2 >build.log 2>&1 || { cat build.log; exit 12; }
 U="$P/bin/usvbench --plugin $SO"
 \$U list >list.txt || exit 13
-\$U check-plugin "$SO" >check.txt 2>&1 || { cat check.txt; exit 14; }
+"$P/bin/usvbench" check-plugin "$SO" >check.txt 2>&1 || { cat check.txt; exit 14; }
 \$U simulate "$TMP/los_straight.json" --set simulation.t_final=100 --out sim >sim.log 2>&1 || { cat sim.log; exit 15; }
 USVBENCH_DATA_DIR="$D" "$TMP/b/los_usvbench" simulate "$TMP/los_straight.json" --set simulation.t_final=100 \
   --out own >own.log 2>&1 || { cat own.log; exit 16; }
 \$U montecarlo "$TMP/los_mc.json" --runs 2 --out mc --no-figures --threads 2 >mc.log 2>&1 || { cat mc.log; exit 17; }
 \$U tune "$TMP/los_tune.json" --budget 3 --out tune --no-figures --threads 2 >tune.log 2>&1 || { cat tune.log; exit 18; }
-if "$P/bin/usvbench" benchmark --help >/dev/null 2>&1; then
-  echo "benchmark: present" >bench.txt
+# usvbench benchmark is being built on another branch: say whether it is here.
+if "$P/bin/usvbench" --help | grep -qE '^  benchmark +'; then
+  echo "benchmark: present in this usvbench but not yet run by this test" >bench.txt
 else
   echo "benchmark: not in this usvbench, skipped" >bench.txt
 fi
