@@ -51,8 +51,13 @@ TEST_F(PluginCli, ThePluginHoldsNoCopyOfTheLibrary) {
   ASSERT_EQ(std::system(("nm -DC --defined-only " + test::quote(plugin("los_pid_plugin")) + " >" + syms).c_str()), 0);
   const std::string defined = read_text(syms);
   EXPECT_NE(defined.find("usvbench_plugin_register"), std::string::npos) << defined;
-  for (const char* s : {"controller_registry", "register_controller", "usv::require_positive", "usv::ParamReader::"})
+  for (const char* s : {"controller_registry", "register_controller", "usv::require_positive",
+                        "usv::ParamReader::ParamReader", "usv::ParamReader::finish"})
     EXPECT_EQ(defined.find(s), std::string::npos) << s << " is defined in the plug-in";
+  // ... but it uses them: undefined in it, resolved to the executable's when loaded.
+  const std::string undef = (root_ / "undef.txt").string();
+  ASSERT_EQ(std::system(("nm -DC --undefined-only " + test::quote(plugin("los_pid_plugin")) + " >" + undef).c_str()), 0);
+  EXPECT_NE(read_text(undef).find("usv::ParamReader::finish"), std::string::npos);
 }
 
 // los_pid tracks the paper's straight path x_d = 10 t, y_d = t from (-50, 20).
