@@ -22,18 +22,15 @@ struct PursuitGains {
 
 class PursuitLaw final : public Controller {
  public:
-  PursuitLaw(const PursuitGains& g, const VirtualLawParams& guidance) : g_(g), gains_(guidance) {}
+  PursuitLaw(const PursuitGains& g, const VirtualLawParams& /*guidance: not on the virtual law*/) : g_(g) {}
   int state_size() const override { return 1; }
   void init_state(const VesselState&, const RefPoint&, double* xc) const override { xc[0] = 0.0; }
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
   json to_json() const override;
-  const VirtualLawGains& virtual_law_gains() const override { return gains_; }
-  std::vector<std::string> guidance_overrides() const override { return {}; }
 
  private:
   PursuitGains g_;
-  VirtualLawGains gains_;
 };
 
 }  // namespace usv::python

@@ -41,8 +41,8 @@ void read_diagnostics(const py::handle& h, ControlDiagnostics& diag) {
 }
 }  // namespace
 
-PyController::PyController(py::object obj, const VirtualLawParams& guidance)
-    : obj_(std::move(obj)), gains_(guidance) {
+PyController::PyController(py::object obj, const VirtualLawParams& /*guidance: not on the virtual law*/)
+    : obj_(std::move(obj)) {
   class_name_ = py::str(py::type::of(obj_).attr("__qualname__"));
   if (!py::hasattr(obj_, "compute")) throw py::type_error("controller: " + class_name_ + " has no method compute");
   compute_ = obj_.attr("compute");

@@ -32,15 +32,11 @@ class PyController final : public Controller {
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
   json to_json() const override;  // {"type": "python", "class": the class's qualified name}
-  // The scenario's guidance: a Python controller overrides none of it.
-  const VirtualLawGains& virtual_law_gains() const override { return gains_; }
-  std::vector<std::string> guidance_overrides() const override { return {}; }
 
  private:
   pybind11::object obj_, compute_, init_;
   int n_ = 0;
   std::string class_name_;
-  VirtualLawGains gains_;
 };
 
 }  // namespace usv::python
