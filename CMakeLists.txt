@@ -176,7 +176,11 @@ endif()
 if(USVBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-  if(USVBENCH_PCH)
+  if(USVBENCH_PCH AND CMAKE_POSITION_INDEPENDENT_CODE)
+    # The libraries' header was built for -fPIC (the Python module), an executable is -fPIE:
+    # the tests build their own.
+    target_precompile_headers(usvbench_tests PRIVATE ${USV_PCH_HEADERS})
+  elseif(USVBENCH_PCH)
     target_precompile_headers(usvbench_tests REUSE_FROM usvbench_core)
   endif()
 endif()
