@@ -83,6 +83,7 @@ CommandPtr setup_merge(CLI::App& app);
 CommandPtr setup_tune(CLI::App& app, std::string& progress);
 CommandPtr setup_bench(CLI::App& app);
 CommandPtr setup_compare(CLI::App& app, std::string& progress);
+CommandPtr setup_benchmark(CLI::App& app, std::string& progress);
 CommandPtr setup_figures(CLI::App& app);
 
 }  // namespace usv::cli

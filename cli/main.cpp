@@ -39,6 +39,7 @@ int USVBENCH_CLI_MAIN(int argc, char** argv) {
   commands.push_back(setup_tune(app, progress_opt));
   commands.push_back(setup_bench(app));
   commands.push_back(setup_compare(app, progress_opt));
+  commands.push_back(setup_benchmark(app, progress_opt));
   commands.push_back(setup_figures(app));
 
   try {
