@@ -36,7 +36,7 @@ class BenchmarkCommand : public Command {
     opt.progress = usv::progress_wanted();
     check_same_setup(*this, opt.threads, {file}, {{"the resolved suite (with the files it names)", digest(suite.source.dump())}});
     std::optional<usv::OutputLock> lock;  // under usvbench-mpi only the writer rank holds the folder
-    if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out);
+    if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out, usv::ResultKind::benchmark);
     const auto r = usv::run_benchmark(suite, opt);
     std::printf("benchmark: %zu tasks x %zu controllers, profile %s: %ld simulations (%ld stages replayed), %.1f s%s\n"
                 "  smallest attainable adjusted p %.3g (alpha %.3g); results in %s\n",

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "analysis/benchmark_design.hpp"
+#include "experiments/benchmark/analysis.hpp"
 #include "core/interrupt.hpp"
 #include "core/json_file.hpp"
 #include "experiments/benchmark/outputs.hpp"
@@ -196,6 +197,12 @@ BenchmarkResult run_benchmark(const Suite& s, const BenchmarkOptions& opt) {
     }
     write_file_atomic(opt.out + "/tuning.json", json({{"controllers", tj}}).dump(2) + "\n");
     write_file_atomic(opt.out + "/per_draw.csv", text);
+  }
+  // (5) The statistics stage, from the files alone.
+  if (writer && opt.analysis) {
+    BenchmarkAnalysisOptions ao;
+    ao.figures = opt.figures;
+    write_benchmark_analysis(opt.out, ao);
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
