@@ -91,7 +91,9 @@ TEST(BenchmarkSuite, EveryBadKeyIsNamed) {
   j = small_suite();
   j["optimizer"]["budget"] = 5;
   EXPECT_NE(error_of(j).find("optimizer.budget"), std::string::npos);
-  EXPECT_NE(error_of(small_suite(), {"medium"}).find("--profile"), std::string::npos);
+  SuiteOverrides medium;
+  medium.profile = "medium";
+  EXPECT_NE(error_of(small_suite(), medium).find("--profile"), std::string::npos);
 }
 
 // Family (baselines x (tasks + overall)) = 1 x 3; the smallest Holm p at n pairs is
@@ -142,7 +144,9 @@ TEST_F(BenchmarkEngineTest, FilesOfTheRunStages) {
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < head.size(); ++i) col[head[i]] = i;
   for (const auto& def : metric_schema())
-    if (def.deterministic) EXPECT_TRUE(col.count(def.name)) << def.name;
+    if (def.deterministic) {
+      EXPECT_TRUE(col.count(def.name)) << def.name;
+    }
   EXPECT_FALSE(col.count("wall_seconds"));
 
   // The chosen seed's training score, recomputed from the training rows: the mean per task,

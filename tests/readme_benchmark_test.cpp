@@ -129,6 +129,10 @@ TEST(ReadmeBenchmark, StatedSizesAreTheDesign) {
   EXPECT_NE(s.find("budget " + std::to_string(d["budget"].get<long>())), std::string::npos);
   EXPECT_NE(s.find(std::to_string(d["tasks"].size()) + " tasks"), std::string::npos);
   EXPECT_NE(s.find("profile `" + d["profile"]["name"].get<std::string>() + "`"), std::string::npos);
+  EXPECT_NE(s.find(std::to_string(d["profile"]["train_draws"].get<long>()) + " training draws per task"), std::string::npos);
+  EXPECT_NE(s.find("horizons x " + g3(d["profile"]["horizon_scale"].get<double>())), std::string::npos);
+  EXPECT_NE(s.find("alpha " + g3(d["alpha"].get<double>())), std::string::npos);
+  EXPECT_NE(s.find("Holm over the " + std::to_string(d["family"]["size"].get<long>()) + " comparisons"), std::string::npos);
 }
 
 }  // namespace
