@@ -231,5 +231,33 @@ TEST_F(BenchmarkEngineTest, CliRefusesAnInconclusiveDesignAndForceRunsIt) {
   EXPECT_TRUE(load_json_file(out + "/design.json")["forced"].get<bool>());
 }
 
+
+// A diverged draw is a score, not a crash: with a divergence bound the vessel exceeds at once,
+// every draw of the task diverges and scores P (1 + unfinished fraction) with status diverged.
+TEST_F(BenchmarkEngineTest, DivergedDrawsAreScores) {
+  json j = small_suite();
+  j["tasks"][1]["set"] = {{"simulation.divergence_bound", 1.0}};
+  BenchmarkOptions o;
+  o.out = (root_ / "div").string();
+  o.analysis = false;
+  run_benchmark(suite_from_json(j, "", {}), o);
+  const auto rows = test::lines(test::slurp(o.out + "/per_draw.csv"));
+  const auto head = test::fields(rows[0]);
+  std::size_t score = 0;
+  for (std::size_t i = 0; i < head.size(); ++i)
+    if (head[i] == "score") score = i;
+  int diverged = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto f = test::fields(rows[i]);
+    if (f[0] != "circle") continue;
+    EXPECT_EQ(rows[i].substr(rows[i].rfind(',') + 1), "diverged");
+    const double sc = std::stod(f[score]);
+    EXPECT_GE(sc, 1000.0);  // P = 1000 (the default divergence_penalty)
+    EXPECT_LE(sc, 2000.0);
+    ++diverged;
+  }
+  EXPECT_EQ(diverged, 8 * 2 * 2);
+}
+
 }  // namespace
 }  // namespace usv
