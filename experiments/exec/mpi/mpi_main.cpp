@@ -58,7 +58,7 @@ bool distributed_command(int argc, char** argv) {
     first += std::strcmp(argv[first], "--plugin") == 0 ? 2 : 1;
   if (first >= argc) return false;
   const std::string cmd = argv[first];
-  if (cmd != "montecarlo" && cmd != "tune" && cmd != "compare") return false;
+  if (cmd != "montecarlo" && cmd != "tune" && cmd != "compare" && cmd != "benchmark") return false;
   for (int i = first + 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--replay") == 0 || std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0)
       return false;
