@@ -1,6 +1,7 @@
 // usvbench-mpi montecarlo under mpirun: the same bytes as one usvbench process
 // at 1, 2 and 3 ranks; a rank killed mid-sweep ends the job with a message, and
 // --resume (with 2 ranks, or with plain usvbench) completes it to the same bytes.
+// usvbench-mpi benchmark: the same bytes as one process at 2 ranks.
 #include "test_paths.hpp"
 #include <gtest/gtest.h>
 
@@ -158,6 +159,26 @@ TEST(MpiMonteCarlo, AKilledRankEndsTheJobAndResumeCompletesItToTheSameBytes) {
     EXPECT_EQ(slurp(single + "/" + f), slurp(a + "/" + f)) << "mpi resume: " << f;
     EXPECT_EQ(slurp(single + "/" + f), slurp(b + "/" + f)) << "plain resume: " << f;
   }
+}
+
+TEST(MpiBenchmark, TwoRanksGiveTheBytesOfOneProcess) {
+  // The smallest run of suites/paper.json: every stage (normalisers, tuning, held-out draws,
+  // statistics) with a design that cannot conclude (--force).
+  const std::vector<std::string> args = {"benchmark", test::source_path("suites/paper.json"), "--profile", "quick",
+                                         "--budget", "2", "--tuning-seeds", "1", "--heldout", "6", "--force",
+                                         "--no-figures", "--threads", "1", "--progress", "never", "--out"};
+  const std::string single = root_dir() + "/bench_single", ranks = root_dir() + "/bench_ranks2";
+  std::vector<std::string> a = {USVBENCH_BINARY};
+  a.insert(a.end(), args.begin(), args.end());
+  a.push_back(single);
+  ASSERT_EQ(run(a, single + ".log"), 0) << slurp(single + ".log");
+  std::vector<std::string> b = mpirun(2);
+  b.insert(b.end(), args.begin(), args.end());
+  b.push_back(ranks);
+  ASSERT_EQ(run(b, ranks + ".log"), 0) << slurp(ranks + ".log");
+  for (const char* f : {"design.json", "tuning.json", "per_draw.csv", "leaderboard.csv", "leaderboard.json",
+                        "verdicts.json"})  // report.md names its own folder
+    EXPECT_EQ(slurp(single + "/" + f), slurp(ranks + "/" + f)) << f;
 }
 
 }  // namespace
