@@ -166,7 +166,7 @@ TEST_F(CliTest, SigintAndSigtermDuringSimulateExit130And143LeavingNoTemporary) {
   expect_signal_stops_simulate(this, root_ / "term", SIGTERM, 143, "term", root_);
 }
 
-TEST_F(CliTest, OneSigtermDeliveredTwiceIsOneRequestAndALaterSecondSignalStopsAtOnce) {
+TEST_F(CliTest, OneSigtermDeliveredTwiceIsOneRequestAndLongInMemoryRunsStopOnTheFirst) {
   // GNU timeout signals its child and then the child's process group: the same
   // SIGTERM twice within microseconds. That once took the "second signal"
   // path: exit without a word, the new output folder left behind.
@@ -185,9 +185,10 @@ TEST_F(CliTest, OneSigtermDeliveredTwiceIsOneRequestAndALaterSecondSignalStopsAt
       << read_text(root_ / "twice.err");
   EXPECT_FALSE(fs::exists(out)) << files_in(out).size() << " files left";
 
-  // A second request a second later, while in-memory Monte Carlo runs (which
-  // never look at the flag) use their grace time: out at once, saying so.
-  const std::string sw = tiny_sweep(root_, 100000, 100);
+  // A Monte Carlo of long in-memory runs (1e5 s each) stops on the first request:
+  // no task starts after it and the running ones look at the flag, so it is out
+  // well inside the 1 s repeat window and a second signal is never needed.
+  const std::string sw = tiny_sweep(root_, 4, 1e5);
   const fs::path mc = root_ / "mc2";
   const pid_t q = spawn_usvbench({"montecarlo", sw, "--out", mc.string(), "--no-figures", "--threads", "2"},
                                  root_ / "mc2.out", root_ / "mc2.err");
@@ -195,10 +196,8 @@ TEST_F(CliTest, OneSigtermDeliveredTwiceIsOneRequestAndALaterSecondSignalStopsAt
   ASSERT_TRUE(wait_until([&] { return fs::exists(mc / "sweep.json"); }, 30));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ::kill(q, SIGINT);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));  // past the 1 s repeat window, inside the 2 s grace
-  ::kill(q, SIGINT);
   EXPECT_EQ(wait_for(q, 30), 130) << read_text(root_ / "mc2.err");
-  EXPECT_NE(read_text(root_ / "mc2.err").find("second signal: stopped at once"), std::string::npos)
+  EXPECT_NE(read_text(root_ / "mc2.err").find("interrupted by SIGINT"), std::string::npos)
       << read_text(root_ / "mc2.err");
   EXPECT_FALSE(has_temporary(mc));
   EXPECT_FALSE(fs::exists(mc / ".usvbench.lock"));
