@@ -22,9 +22,8 @@
 #include <thread>
 
 #include "experiments/sim/scenario.hpp"
+#include "spawn_logged.hpp"
 #include "test_util.hpp"
-
-extern char** environ;
 
 namespace usv {
 namespace {
@@ -32,19 +31,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::slurp;
 
-pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
-  std::vector<char*> a;
-  for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-  a.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, a[0], &fa, nullptr, a.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log) { return test::spawn_logged(argv, log); }
 
 int wait_for(pid_t pid) {
   int status = 0;

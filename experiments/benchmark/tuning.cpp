@@ -65,22 +65,6 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-// Every combination of the discrete choices (one empty combination without any), as tune.cpp.
-std::vector<std::vector<double>> combinations(const TuneSpec& s) {
-  std::vector<std::vector<double>> combos = {{}};
-  for (const auto& d : s.discrete) {
-    std::vector<std::vector<double>> next;
-    for (const auto& c : combos)
-      for (const auto& t : d.choices) {
-        auto e = c;
-        for (const auto& v : t) e.push_back(v.get<double>());
-        next.push_back(e);
-      }
-    combos = next;
-  }
-  return combos;
-}
-
 }  // namespace
 
 std::string tuning_dir(const BenchmarkOptions& opt, const Suite& s, std::size_t c) {
@@ -170,7 +154,7 @@ SeedTune tune_seed(const Suite& s, const Norms& n, std::size_t c, long k, const 
 
   const std::vector<double> start = start_gains(s, c);
   evaluate(start, "start");
-  const auto combos = combinations(spec);
+  const auto combos = discrete_combinations(spec);
   const long nc = static_cast<long>(combos.size());
   const long budget = s.profile.budget;
   bool stopped = interrupted();

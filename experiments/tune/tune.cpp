@@ -26,9 +26,6 @@ namespace usv {
 namespace fs = std::filesystem;
 using namespace tune_detail;
 
-namespace {
-
-// Every combination of the discrete choices (one empty combination without any).
 std::vector<std::vector<double>> discrete_combinations(const TuneSpec& s) {
   std::vector<std::vector<double>> combos = {{}};
   for (const auto& d : s.discrete) {
@@ -43,8 +40,6 @@ std::vector<std::vector<double>> discrete_combinations(const TuneSpec& s) {
   }
   return combos;
 }
-
-}  // namespace
 
 TuneResult tune(const TuneSpec& s, const TuneOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();

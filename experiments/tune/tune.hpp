@@ -99,6 +99,10 @@ struct TuneResult {
   double wall_seconds = 0;
 };
 
+// Every combination of the discrete choices of `s`, in the order of its `discrete`
+// section (one empty combination when it has none); tune and benchmark run each.
+std::vector<std::vector<double>> discrete_combinations(const TuneSpec& s);
+
 TuneResult tune(const TuneSpec& s, const TuneOptions& opt);
 
 }  // namespace usv
