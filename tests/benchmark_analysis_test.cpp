@@ -81,6 +81,30 @@ TEST_F(BenchmarkAnalysis, ClearShiftIsBetterOrWorseAndNoShiftIsNotDistinguishabl
   EXPECT_NEAR(p2 + p3, 5.0, 1e-12);
 }
 
+TEST_F(BenchmarkAnalysis, AForcedDesignThatCannotConcludeGivesNoVerdictAndTiesKeepTheExactFloor) {
+  // 6 draws, every difference exactly 1 (tied): the exact two-sided floor is 2 / 2^6.
+  SyntheticBenchmark b;
+  b.tasks = {{"straight", 1.0, 6}};
+  b.controllers = {"binn_ntsm", "smc"};
+  b.chosen = {1, 1};
+  b.score = [](int, int c, int, int) { return c == 1 ? 2.0 : 1.0; };
+  b.forced = true;
+  b.smallest_p = 2 * 2.0 / 64;  // family of 2 (straight, overall)
+  const json v = load_json_file(run(b) + "/verdicts.json");
+  for (const char* task : {"straight", "overall"}) {
+    EXPECT_GE(comparison(v, "smc", task)["wilcoxon"]["p"].get<double>(), 2.0 / 64) << task;
+    EXPECT_EQ(comparison(v, "smc", task)["verdict"], "not distinguishable at alpha") << task;
+  }
+  // The same data under a design said to conclude: the normal approximation with ties gives
+  // p = 0.0197 (z = 10 / sqrt(18.375)), Holm 0.039, "better"; the exact floor gives Holm
+  // 2 x 2/64 = 0.0625 > alpha.
+  b.forced = false;
+  b.smallest_p = 1e-9;
+  const json w = load_json_file(run(b, "bench2") + "/verdicts.json");
+  EXPECT_EQ(comparison(w, "smc", "straight")["verdict"], "not distinguishable at alpha");
+  EXPECT_DOUBLE_EQ(comparison(w, "smc", "straight")["holm_p"].get<double>(), 0.0625);
+}
+
 TEST_F(BenchmarkAnalysis, AVerdictThatFlipsWithTheTuningSeedIsNotRobust) {
   SyntheticBenchmark b;
   b.tasks = {{"straight", 1.0, 100}};

@@ -29,6 +29,7 @@ struct SyntheticBenchmark {
   std::vector<int> chosen = {1, 1, 1};  // per controller: the chosen tuning seed's value
   double alpha = 0.05;
   bool forced = false;
+  double smallest_p = 1e-9;  // design.json smallest_attainable_adjusted_p
   // score(task, controller, tuning seed value, draw)
   std::function<double(int, int, int, int)> score = [](int, int, int, int) { return 1.0; };
   std::function<bool(int, int, int, int)> diverged = [](int, int, int, int) { return false; };
@@ -54,7 +55,7 @@ struct SyntheticBenchmark {
     const json fam = family();
     json d = {{"proposed", proposed}, {"controllers", controllers}, {"tasks", ts}, {"tuning_seeds", seeds},
               {"budget", 10}, {"alpha", alpha}, {"family", {{"primary", fam}, {"size", fam.size()}}},
-              {"smallest_attainable_adjusted_p", 1e-9}, {"forced", forced}, {"normalisation", json::object()}};
+              {"smallest_attainable_adjusted_p", smallest_p}, {"forced", forced}, {"normalisation", json::object()}};
     std::ofstream(dir / "design.json") << d.dump(2);
     json tu = json::object();
     for (std::size_t c = 0; c < controllers.size(); ++c) {

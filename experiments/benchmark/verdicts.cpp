@@ -5,6 +5,7 @@
 // paper's claims (verdicts_claims.cpp). Rules: docs/benchmark_statistics.md.
 #include <set>
 
+#include "analysis/benchmark_design.hpp"
 #include "analysis/benchmark_stats.hpp"
 #include "experiments/benchmark/analysis_internal.hpp"
 
@@ -41,6 +42,10 @@ Paired paired(const std::vector<double>& a, const std::vector<double>& b, std::u
   const auto d = stats::paired_differences(a, b);
   r.n = static_cast<int>(d.size());
   r.wilcoxon = stats::wilcoxon_signed_rank(d);
+  // Tied differences take the normal approximation, whose p can fall below the exact
+  // floor 2 / 2^n (every sign pattern has probability 2^-n, ties or not): no p below it.
+  if (r.wilcoxon.n >= 1 && r.wilcoxon.n <= 25)
+    r.wilcoxon.p_value = std::max(r.wilcoxon.p_value, stats::wilcoxon_smallest_p(r.wilcoxon.n));
   r.sd_difference = stats::sample_std(d);
   r.mde = stats::minimum_detectable_effect(r.n, r.sd_difference, alpha_bonferroni);
   if (with_bootstrap) {
@@ -50,8 +55,9 @@ Paired paired(const std::vector<double>& a, const std::vector<double>& b, std::u
   return r;
 }
 
-std::string verdict_of(const stats::WilcoxonResult& w, double p_adjusted, double alpha) {
-  if (p_adjusted <= alpha && w.w_plus != w.w_minus) return w.w_plus < w.w_minus ? "better" : "worse";
+// A design that cannot reach alpha (run with --force) concludes nothing.
+std::string verdict_of(const stats::WilcoxonResult& w, double p_adjusted, double alpha, bool can_conclude) {
+  if (can_conclude && p_adjusted <= alpha && w.w_plus != w.w_minus) return w.w_plus < w.w_minus ? "better" : "worse";
   return "not distinguishable at alpha";
 }
 
@@ -67,11 +73,11 @@ json verdicts_json(const Inputs& in) {
   for (std::size_t m = 0; m < in.family.size(); ++m) {
     const auto& fm = in.family[m];
     const Paired& r = chosen[m];
-    const std::string v = verdict_of(r.wilcoxon, holm[m], in.alpha);
+    const std::string v = verdict_of(r.wilcoxon, holm[m], in.alpha, in.smallest_p < in.alpha);
     std::set<std::string> seen = {v};
     json per_seed = json::array();
     for (std::size_t k = 0; k < in.seeds.size(); ++k) {
-      const std::string vk = verdict_of(by_seed[k][m].wilcoxon, holm_by_seed[k][m], in.alpha);
+      const std::string vk = verdict_of(by_seed[k][m].wilcoxon, holm_by_seed[k][m], in.alpha, in.smallest_p < in.alpha);
       seen.insert(vk);
       per_seed.push_back({{"tuning_seed", json::parse(in.seeds[k])},
                           {"wilcoxon_p", by_seed[k][m].wilcoxon.p_value},
