@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "cli/plugins.hpp"
 #include "core/params.hpp"
 #include "experiments/benchmark/benchmark.hpp"
 #include "experiments/exec/task_distributor.hpp"
@@ -30,7 +31,14 @@ class BenchmarkCommand : public Command {
     if (tuning_seeds > 0) o.tuning_seeds = tuning_seeds;
     if (heldout > 0) o.heldout = heldout;
     if (!seed.empty()) o.seed = usv::parse_seed(seed, "--seed");
-    const usv::Suite suite = usv::load_suite(file, o);
+    usv::Suite suite = usv::load_suite(file, o);
+    // The bytes of every loaded plug-in (load order) are part of the resolved suite, so of the
+    // --resume fingerprint: a rebuilt plug-in does not replay the old one's results.
+    if (!loaded_plugins().empty()) {
+      usv::json digests = usv::json::array();
+      for (const auto& p : loaded_plugins()) digests.push_back(p.digest);
+      suite.source["plugins"] = digests;
+    }
     usv::check_design(suite, opt.force);  // before anything is written: exit 2 naming the keys
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();

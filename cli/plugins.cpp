@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <functional>
@@ -81,10 +83,37 @@ class Collector final : public PluginRegistrar {
   std::set<std::string> seen_;
 };
 
+// FNV-1a 64 of the file's bytes in hex: a rebuilt plug-in of the same type names differs.
+std::string plugin_file_digest(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) refuse(path, std::string("cannot be read (") + std::strerror(errno) + ")");
+  std::uint64_t h = 1469598103934665603ULL;
+  unsigned char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      refuse(path, std::string("cannot be read (") + std::strerror(err) + ")");
+    }
+    if (n == 0) break;
+    for (ssize_t i = 0; i < n; ++i) {
+      h ^= buf[i];
+      h *= 1099511628211ULL;
+    }
+  }
+  ::close(fd);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
 }  // namespace
 
 void load_plugin(const std::string& path) {
   check_file(path);
+  const std::string digest = plugin_file_digest(path);
   // A name without a slash would be searched for on the library path: load the file named.
   const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
   void* h = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -123,7 +152,7 @@ void load_plugin(const std::string& path) {
   if (c.types.empty()) refuse(path, "registered no type");
   for (auto& commit : c.commits) commit();
   closer.keep = true;  // its factories and vtables live in it until the process ends
-  plugins().push_back({path, c.types});
+  plugins().push_back({path, c.types, digest});
 }
 
 const std::vector<LoadedPlugin>& loaded_plugins() { return plugins(); }

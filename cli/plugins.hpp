@@ -9,6 +9,7 @@ namespace usv::cli {
 struct LoadedPlugin {
   std::string path;                // as given on the command line
   std::vector<std::string> types;  // "controller los_pid", ... in registration order
+  std::string digest;              // FNV-1a 64 of the file's bytes, 16 hex digits (benchmark's resume fingerprint)
 };
 
 // Loads the plug-in at `path` and registers its types. Every failure is an
