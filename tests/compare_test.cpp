@@ -86,6 +86,7 @@ TEST_F(CompareTest, TinyComparisonWritesEveryOutputWithTheSameHeldOutDrawsForEve
                            "smc/tracks/best/trajectory.csv", "heldout/runs.csv", "heldout/paired.csv",
                            "heldout/summary.json", "heldout_sweep.json"})
     EXPECT_TRUE(fs::exists(out / name)) << name;
+  EXPECT_FALSE(fs::exists(out / "compare.pending"));  // the mark of an unfinished compare is gone
   EXPECT_EQ(lines(test::slurp((out / "binn_ntsm/history.csv").string())).size(), 1u + 9u);
   EXPECT_EQ(lines(test::slurp((out / "smc/history.csv").string())).size(), 1u + 9u);
 

@@ -78,6 +78,7 @@ TEST_F(CliTest, SigintDuringACompareControllersTestPhaseStopsTheCompareWith130) 
   EXPECT_EQ(wait_for(p, 60), 130) << read_text(root_ / "cmp.err");
   EXPECT_FALSE(fs::exists(out / "smc" / "tune.journal.csv"));  // the next tune did not start
   EXPECT_FALSE(fs::exists(out / "heldout_sweep.json"));
+  EXPECT_TRUE(fs::exists(out / "compare.pending"));  // the folder's own mark: an unfinished compare
   EXPECT_FALSE(has_temporary(out));
   EXPECT_FALSE(fs::exists(out / ".usvbench.lock"));
 }
@@ -115,7 +116,10 @@ TEST(ResultKind, EachCommandsFolderIsRecognisedByItsFiles) {
   };
   EXPECT_EQ(kind(mc), "montecarlo unfinished");
   EXPECT_EQ(kind(folder("tune_unfinished", {"tune.journal.csv"})), "tune unfinished");
-  EXPECT_EQ(kind(folder("cmp_unfinished", {"binn_ntsm/", "binn_ntsm/tune.journal.csv"})), "compare unfinished");
+  EXPECT_EQ(kind(folder("cmp_unfinished", {"compare.pending", "binn_ntsm/", "binn_ntsm/tune.journal.csv"})),
+            "compare unfinished");
+  // Only the folder's own files count: a parent of an unfinished tune is nobody's results.
+  EXPECT_EQ(kind(folder("parent_of_tune", {"t1/", "t1/tune.journal.csv"})), "none");
   EXPECT_EQ(kind(folder("cmp_heldout", {"heldout_sweep.json", "heldout/"})), "compare unfinished");
   EXPECT_EQ(kind(folder("rep_unfinished", {"runs/"})), "reproduce unfinished");
   EXPECT_EQ(kind(folder("rep", {})), "reproduce");

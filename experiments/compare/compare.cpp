@@ -15,6 +15,7 @@
 #include "experiments/montecarlo/journal.hpp"
 #include "experiments/montecarlo/montecarlo.hpp"
 #include "experiments/io/output_dir.hpp"
+#include "experiments/io/result_kind.hpp"
 #include "experiments/reproduce/reproduce.hpp"
 #include "experiments/exec/task_pool.hpp"
 #include "experiments/sim/scenario.hpp"
@@ -134,7 +135,10 @@ CompareResult compare(CompareSpec s, const CompareOptions& opt) {
   }
 
   // (3) Every controller tunes its own gains: same objective, draws and budget.
-  if (writer) fs::create_directories(opt.out);
+  if (writer) {  // the folder's own mark of an unfinished compare (experiments/io/result_kind.hpp)
+    fs::create_directories(opt.out);
+    write_file_atomic(opt.out + "/" + kComparePendingFile, "usvbench compare: unfinished until compare.json\n");
+  }
   CompareResult res;
   std::vector<std::vector<double>> best(nc);
   for (std::size_t c = 0; c < nc; ++c) {
@@ -190,7 +194,10 @@ CompareResult compare(CompareSpec s, const CompareOptions& opt) {
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.wall_seconds = res.wall_seconds;
-  if (writer) write_outputs(s, opt, out);
+  if (writer) {
+    write_outputs(s, opt, out);
+    fs::remove(opt.out + "/" + kComparePendingFile);
+  }
   return res;
 }
 

@@ -47,11 +47,8 @@ std::optional<ClaimedKind> claimed_result_kind(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) return std::nullopt;
   if (has(dir, "runs.journal.csv")) return ClaimedKind{ResultKind::montecarlo, false};
   if (has(dir, "tune.journal.csv")) return ClaimedKind{ResultKind::tune, false};
-  if (has(dir, "heldout_sweep.json")) return ClaimedKind{ResultKind::compare, false};
+  if (has(dir, kComparePendingFile) || has(dir, "heldout_sweep.json")) return ClaimedKind{ResultKind::compare, false};
   if (has(dir, "design.json")) return ClaimedKind{ResultKind::benchmark, false};
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->is_directory(ec) && fs::exists(it->path() / "tune.journal.csv", ec))
-      return ClaimedKind{ResultKind::compare, false};
   if (has(dir, "runs")) return ClaimedKind{ResultKind::reproduction, false};
   return std::nullopt;
 }

@@ -20,10 +20,14 @@ const char* result_kind_name(ResultKind k);
 // Nothing when none matches.
 std::optional<ResultKind> result_kind_of(const std::string& dir);
 
+// The file an unfinished compare keeps in its folder (removed with compare.json written).
+constexpr const char* kComparePendingFile = "compare.pending";
+
 // The command whose results dir holds, finished or not: result_kind_of, else the
-// files an unfinished run leaves: montecarlo runs.journal.csv; tune
-// tune.journal.csv; compare heldout_sweep.json or a controller's tune folder
-// (DIR/<name>/tune.journal.csv); reproduce runs/ (without a sweep journal).
+// files an unfinished run leaves in dir itself (never in a subfolder, which may
+// hold another command's results): montecarlo runs.journal.csv; tune
+// tune.journal.csv; compare compare.pending or heldout_sweep.json; benchmark
+// design.json; reproduce runs/ (without a sweep journal).
 struct ClaimedKind {
   ResultKind kind;
   bool finished;
