@@ -120,13 +120,13 @@ TEST(BenchmarkSuite, HeldOutDrawsAreNeverTrainingDraws) {
       EXPECT_NE(h.scenario.dump(), t.train[0].scenario.dump());
     }
   }
-  // Without variables every draw runs the same scenario but for its seed: still distinct by seed,
-  // and the seed enters the scenario (simulation.seed), so the check compares what runs.
+  // Without variables every draw runs the same scenario but for its seed, and nothing in these
+  // scenarios (deterministic disturbances, no current, no noise) reads the seed: the held-out
+  // draws would be copies of the training draw (tests/benchmark_defects_test.cpp has the rest).
   json j = small_suite();
   j.erase("variables");
   j["tasks"][0].erase("variables");
-  const Suite same = suite_from_json(j, "");
-  EXPECT_NE(same.tasks[0].heldout[0].scenario.dump(), same.tasks[0].train[0].scenario.dump());
+  EXPECT_NE(error_of(j).find("held-out draws equal training draws"), std::string::npos) << error_of(j);
 }
 
 TEST_F(BenchmarkEngineTest, FilesOfTheRunStages) {

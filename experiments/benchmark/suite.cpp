@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "core/interrupt.hpp"
 #include "core/json_file.hpp"
 #include "experiments/benchmark/suite_read.hpp"
 #include "experiments/sim/scenario.hpp"
@@ -52,6 +53,56 @@ SuiteProfile read_profile(const json& j, const std::string& path) {
   throw InputError(path + " (task " + task + "): " + m);
 }
 
+// A name as a case-insensitive file system sees it.
+std::string folded(std::string n) {
+  for (char& ch : n)
+    if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
+  return n;
+}
+
+// A key of `controller` that a parameter also tunes would be overwritten by the tune.
+void check_fixed_not_tuned(const json& fixed, const json& params, const std::string& path) {
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    const json& p = params[k];
+    if (!p.is_object()) continue;
+    std::vector<std::string> keys;
+    if (p.contains("key") && p["key"].is_string()) keys.push_back(p["key"].get<std::string>());
+    if (p.contains("keys") && p["keys"].is_array())
+      for (const auto& x : p["keys"])
+        if (x.is_string()) keys.push_back(x.get<std::string>());
+    for (const auto& key : keys) {
+      if (key.rfind("controller.", 0) != 0) continue;
+      const std::string sub = key.substr(11);
+      if (json_at(fixed, sub))
+        fail_key(path + ".controller", sub.c_str(),
+                 "is also tuned (" + path + ".parameters." + std::to_string(k) +
+                     "): a key is either fixed or tuned; the tune would overwrite the fixed value");
+    }
+  }
+}
+
+// What of a draw's scenario a controller's build reads besides its own
+// section: the scenario without the sections only the plant's surroundings
+// read (the first controller's whole build checks those on every draw).
+std::string controller_key(json spec) {
+  for (const char* k : {"disturbance", "current", "sensors", "initial", "model_error", "reference", "metrics"})
+    spec.erase(k);
+  if (spec.contains("simulation") && spec["simulation"].is_object()) spec["simulation"].erase("seed");
+  return spec.dump();
+}
+
+// The draws a suite holds in memory, bounded before any is drawn (docs/benchmark.md "Sizes").
+void check_draw_count(const Suite& s, std::size_t tasks) {
+  const double per_task = static_cast<double>(s.profile.train_draws) + static_cast<double>(s.profile.heldout);
+  const double total = per_task * static_cast<double>(tasks);
+  if (total > static_cast<double>(kMaxSuiteDraws))
+    throw InputError("profiles." + s.profile_name + ".heldout (or --heldout) and profiles." + s.profile_name +
+                     ".train_draws: " + std::to_string(tasks) + " tasks x (" + std::to_string(s.profile.train_draws) +
+                     " + " + std::to_string(s.profile.heldout) + ") draws = " + format_number(total) +
+                     " draws, more than one suite holds (" + std::to_string(kMaxSuiteDraws) +
+                     "; every draw keeps its resolved scenario in memory)");
+}
+
 }  // namespace
 
 json controller_scenario(const Suite& s, std::size_t c, std::size_t t, const json& draw_scenario,
@@ -80,6 +131,8 @@ Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOve
   Suite s;
   ParamReader rd(j, "");
   rd.accept("description");
+  if (const json* v = rd.find("seed"); v && !v->is_number())
+    fail_key("", "seed", std::string("must be an integer in [0, 18446744073709551615], not ") + v->type_name());
   s.seed = tune_detail::read_seed(rd, "seed", 1);
   if (o.seed) s.seed = *o.seed;
 
@@ -119,11 +172,14 @@ Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOve
   }
   const json* ts = rd.find("tasks");
   if (!ts || !ts->is_array() || ts->empty()) fail_key("", "tasks", "must be a non-empty array of tasks");
+  check_draw_count(s, ts->size());
   std::set<std::string> tnames;
   for (std::size_t i = 0; i < ts->size(); ++i) {
     s.tasks.push_back(read_task((*ts)[i], i, shared, base_dir, s.profile, s.seed));
-    if (!tnames.insert(s.tasks.back().name).second)
-      fail_key("tasks." + std::to_string(i), "name", "duplicate task name \"" + s.tasks.back().name + "\"");
+    if (!tnames.insert(folded(s.tasks.back().name)).second)
+      fail_key("tasks." + std::to_string(i), "name", "\"" + s.tasks.back().name +
+                                                         "\": duplicate task name (names that differ only in case "
+                                                         "collide as folder names)");
   }
   check_disjoint(s.tasks);
 
@@ -152,7 +208,9 @@ Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOve
     c.name = c.type;
     cr("name", c.name);
     check_name(c.name, path, "controller");
-    if (!cnames.insert(c.name).second) fail_key(path, "name", "duplicate controller name \"" + c.name + "\"");
+    if (!cnames.insert(folded(c.name)).second)
+      fail_key(path, "name", "\"" + c.name + "\": duplicate controller name (names that differ only in case collide "
+                                             "as folder names)");
     c.fixed = json::object();
     if (const json* f = cr.find("controller")) {
       if (!f->is_object()) fail_key(path, "controller", "must be an object of fixed controller keys");
@@ -169,6 +227,7 @@ Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOve
         fail_key(path + ".parameters." + std::to_string(k), "key", "only controller gains (controller.*) are tuned");
     }
     cr.finish();
+    check_fixed_not_tuned(c.fixed, *params, path);
     c.section = CompareController{c.name, c.type, c.fixed, json(), TuneSpec{}};
     for (const auto& t : s.tasks) {
       json tj = {{"base", t.scenario}, {"controller", controller_section(c.section, t.scenario)},
@@ -191,13 +250,25 @@ Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOve
   s.optimizer = s.controllers[0].tune[0].optimizer;
 
   // Every draw of every task builds with every controller at its start gains.
+  // The first controller builds every draw whole; another controller's build
+  // differs from it only in what the controller reads (its section, the
+  // vessel, the guidance, the observer, the integration settings), so it is
+  // built once per distinct value of those (controller_key).
+  std::vector<std::set<std::string>> built(s.controllers.size());
   for (std::size_t t = 0; t < s.tasks.size(); ++t)
     for (std::size_t c = 0; c < s.controllers.size(); ++c) {
       const auto x = start_gains(s, c);
       for (const auto* set : {&s.tasks[t].train, &s.tasks[t].heldout})
         for (std::size_t d = 0; d < set->size(); ++d) {
+          throw_if_interrupted();  // a large suite's set-up stops promptly on SIGINT / SIGTERM
           try {
-            build_scenario(controller_scenario(s, c, t, (*set)[d].scenario, &x));
+            const json spec = controller_scenario(s, c, t, (*set)[d].scenario, &x);
+            if (c == 0) {
+              build_scenario(spec);
+            } else if (std::string key = controller_key(spec); !built[c].count(key)) {
+              build_scenario(spec);
+              built[c].insert(std::move(key));
+            }
           } catch (const InputError& err) {
             throw InputError("tasks." + std::to_string(t) + ".variables: " + (set == &s.tasks[t].train ? "training" : "held-out") +
                              " draw " + std::to_string(d) + " under controller " + s.controllers[c].name + ": " + err.what());

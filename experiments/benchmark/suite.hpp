@@ -27,6 +27,10 @@ struct SuiteProfile {
   double horizon_scale = 1; // every task's horizon times this (rounded to its dt grid)
 };
 
+// The most draws (training + held-out, over all tasks) one suite holds: every
+// draw keeps its resolved scenario in memory (about 15 KB each).
+constexpr long kMaxSuiteDraws = 1000000;
+
 struct SuiteTask {
   std::string name;
   double weight = 1;

@@ -14,7 +14,15 @@ void check_name(const std::string& name, const std::string& path, const char* wh
 // Task i of the suite with its draws (profile sizes); shared_vars come before the task's own.
 SuiteTask read_task(const json& e, std::size_t i, const json& shared_vars, const std::string& base_dir,
                     const SuiteProfile& prof, std::uint64_t seed);
-// No held-out draw of any task runs the scenario (or the seed) of a training draw.
+// Whether a run of this resolved scenario depends on simulation.seed: a random
+// disturbance (every type but none and sinusoids, plug-in types included), a
+// Gauss-Markov current with a positive spread, or sensor noise. Nothing else
+// reads the seed (controllers, observers and references get no seed).
+bool seed_consumed(const json& scenario);
+// A draw as the run it is: its resolved scenario, without simulation.seed when nothing consumes it.
+std::string draw_identity(const RunDraw& d);
+// No held-out draw of any task is the run (or has the seed) of a training draw
+// of any task, and no two held-out draws of one task are the same run.
 void check_disjoint(const std::vector<SuiteTask>& tasks);
 
 }  // namespace benchmark_detail

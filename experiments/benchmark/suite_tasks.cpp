@@ -3,13 +3,18 @@
 // are runs of a sweep over that scenario (the suite's shared variables, then
 // the task's), from a seed derived from the suite's seed and the task's index.
 // Training draws are runs 0 .. train_draws - 1, held-out draws the runs after
-// them; the check that no held-out draw equals a training draw compares the
-// scenarios the draws run, so it holds whatever the files are called.
+// them; the check that no held-out draw equals a training draw (or another
+// held-out draw of its task) compares the runs the draws are: the resolved
+// scenarios, without simulation.seed when nothing in them consumes the seed,
+// so it holds whatever the files are called.
 #include <cmath>
+#include <map>
 #include <set>
 
+#include "core/interrupt.hpp"
 #include "core/json_file.hpp"
 #include "core/random.hpp"
+#include "experiments/benchmark/internal.hpp"
 #include "experiments/benchmark/suite_read.hpp"
 #include "experiments/sim/scenario.hpp"
 #include "experiments/tune/spec_read.hpp"
@@ -32,8 +37,11 @@ void check_name(const std::string& name, const std::string& path, const char* wh
       name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
     fail_key(path, "name", std::string("\"") + name.substr(0, 64) + "\": 1 to 64 letters, digits and _ (a " + what +
                                " name becomes a folder and a CSV field)");
-  if (name == "overall")
-    fail_key(path, "name", "\"overall\" is reserved: the leaderboard's row of the task-weighted mean");
+  std::string lower = name;
+  for (char& ch : lower)
+    if (ch >= 'A' && ch <= 'Z') ch = static_cast<char>(ch - 'A' + 'a');
+  if (lower == "overall")
+    fail_key(path, "name", "\"" + name + "\" is reserved (in any case): the leaderboard's row of the task-weighted mean");
 }
 
 SuiteTask read_task(const json& e, std::size_t i, const json& shared_vars, const std::string& base_dir,
@@ -50,9 +58,16 @@ SuiteTask read_task(const json& e, std::size_t i, const json& shared_vars, const
   if (!(horizon > 0) || horizon > 1e6) fail_key(path, "horizon", "must be in (0, 1e6] s (got " + format_number(horizon) + ")");
   const json* base = rd.find("base");
   if (!base) fail_key(path, "base", "is required (a scenario object or a path to a scenario file)");
-  json b = load_maybe_path(*base, base_dir, path + ".base");
+  json b;
+  try {  // a missing or malformed file names the key that gives it
+    b = load_maybe_path(*base, base_dir, path + ".base");
+  } catch (const InputError& err) {
+    const std::string m = err.what();
+    throw InputError(m.rfind(path + ".base", 0) == 0 ? m : path + ".base: " + m);
+  }
   if (!b.is_object()) fail_key(path, "base", "must be a scenario object");
-  if (const json* set = rd.find("set")) {
+  const json* set = rd.find("set");
+  if (set) {
     if (!set->is_object()) fail_key(path, "set", "must be an object {dotted.key: value}");
     for (auto it = set->begin(); it != set->end(); ++it) {
       if (it.key().rfind("simulation.t_final", 0) == 0)
@@ -60,14 +75,19 @@ SuiteTask read_task(const json& e, std::size_t i, const json& shared_vars, const
       json_set(b, it.key(), it.value(), path + ".set");
     }
   }
+  // The base (with its overrides) first, then the horizon: each error names its own key.
   try {
-    const json resolved = build_scenario(b).resolved();
-    const double dt = json_at(resolved, "simulation.dt")->get<double>();
-    b = resolved;
-    b["simulation"]["t_final"] = on_grid(horizon * prof.horizon_scale, dt);
+    b = build_scenario(b).resolved();
+  } catch (const InputError& err) {
+    throw InputError(path + ".base" + (set ? " (with " + path + ".set)" : std::string()) + ": " + err.what());
+  }
+  const double tf = on_grid(horizon * prof.horizon_scale, json_at(b, "simulation.dt")->get<double>());
+  b["simulation"]["t_final"] = tf;
+  try {
     t.scenario = build_scenario(b).resolved();
   } catch (const InputError& err) {
-    throw InputError(path + ".base: " + err.what());
+    throw InputError(path + ".horizon: " + format_number(horizon) + " s x horizon_scale " +
+                     format_number(prof.horizon_scale) + " gives t_final " + format_number(tf) + " s: " + err.what());
   }
   json vars = shared_vars;
   if (const json* v = rd.find("variables")) {
@@ -97,6 +117,7 @@ SuiteTask read_task(const json& e, std::size_t i, const json& shared_vars, const
     throw InputError(path + " (variables: the suite's shared ones first, then the task's): " + err.what());
   }
   for (long d = 0; d < n; ++d) {
+    throw_if_interrupted();  // a large suite's set-up stops promptly on SIGINT / SIGTERM
     RunDraw r = draw_run(t.sweep, d);
     r.scenario["controller"] = t.scenario["controller"];
     (d < prof.train_draws ? t.train : t.heldout).push_back(std::move(r));
@@ -104,23 +125,78 @@ SuiteTask read_task(const json& e, std::size_t i, const json& shared_vars, const
   return t;
 }
 
+bool seed_consumed(const json& scenario) {
+  const json* d = json_at(scenario, "disturbance.type");
+  if (d && d->is_string() && d->get<std::string>() != "none" && d->get<std::string>() != "sinusoids") return true;
+  const json* c = json_at(scenario, "current.type");
+  if (c && c->is_string() && c->get<std::string>() == "gauss_markov")
+    for (const char* k : {"current.speed_std", "current.direction_std"})
+      if (const json* v = json_at(scenario, k); v && v->is_number() && v->get<double>() > 0) return true;
+  for (const char* k : {"sensors.position_std", "sensors.heading_std", "sensors.velocity_std", "sensors.rate_std"})
+    if (const json* v = json_at(scenario, k); v && v->is_number() && v->get<double>() > 0) return true;
+  return false;
+}
+
+std::string draw_identity(const RunDraw& d) {
+  if (seed_consumed(d.scenario)) return d.scenario.dump();
+  json j = d.scenario;
+  j["simulation"].erase("seed");
+  return j.dump();
+}
+
+namespace {
+
+struct DrawAt {
+  std::size_t task, index;
+  bool heldout;
+};
+
+std::string draw_name(const std::vector<SuiteTask>& tasks, const DrawAt& a) {
+  return "tasks." + std::to_string(a.task) + " (" + tasks[a.task].name + ") " + (a.heldout ? "held-out" : "training") +
+         " draw " + std::to_string(a.index);
+}
+
+}  // namespace
+
 void check_disjoint(const std::vector<SuiteTask>& tasks) {
-  std::set<std::string> train;
+  // Identities by hash; a hash hit is confirmed on the identities themselves.
+  std::map<std::string, DrawAt> train;
   std::set<std::uint64_t> seeds;
-  for (const auto& t : tasks)
-    for (const auto& d : t.train) {
-      train.insert(d.scenario.dump());
-      seeds.insert(d.seed);
-    }
+  auto identity = [&](const DrawAt& a) {
+    const SuiteTask& t = tasks[a.task];
+    return draw_identity(a.heldout ? t.heldout[a.index] : t.train[a.index]);
+  };
   for (std::size_t i = 0; i < tasks.size(); ++i)
-    for (std::size_t d = 0; d < tasks[i].heldout.size(); ++d) {
-      const RunDraw& h = tasks[i].heldout[d];
-      if (train.count(h.scenario.dump()) || seeds.count(h.seed))
-        throw InputError("tasks." + std::to_string(i) + ": held-out draw " + std::to_string(d) + " (seed " +
-                         std::to_string(h.seed) +
-                         ") runs the same scenario as a training draw: held-out draws must never be trained on "
-                         "(give the task variables that vary, or another seed)");
+    for (std::size_t d = 0; d < tasks[i].train.size(); ++d) {
+      throw_if_interrupted();
+      train.emplace(fnv_hex(draw_identity(tasks[i].train[d])), DrawAt{i, d, false});
+      seeds.insert(tasks[i].train[d].seed);
     }
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    std::map<std::string, std::size_t> own;
+    for (std::size_t d = 0; d < tasks[i].heldout.size(); ++d) {
+      throw_if_interrupted();
+      const RunDraw& h = tasks[i].heldout[d];
+      const DrawAt at{i, d, true};
+      const std::string id = draw_identity(h), key = fnv_hex(id);
+      const std::string why = seed_consumed(h.scenario)
+                                  ? ""
+                                  : " (nothing in it consumes simulation.seed: no random disturbance, no Gauss-Markov "
+                                    "current, no sensor noise, so draws that differ only in their seed are the same run)";
+      if (seeds.count(h.seed))
+        throw InputError(draw_name(tasks, at) + " (seed " + std::to_string(h.seed) +
+                         ") has the run seed of a training draw: held-out draws must never be trained on");
+      if (auto it = train.find(key); it != train.end() && identity(it->second) == id)
+        throw InputError(draw_name(tasks, at) + " runs the same simulation as " + draw_name(tasks, it->second) +
+                         ": held-out draws equal training draws" + why +
+                         "; give the task variables that vary (continuous distributions), or something random");
+      if (auto it = own.find(key); it != own.end() && identity(DrawAt{i, it->second, true}) == id)
+        throw InputError(draw_name(tasks, at) + " runs the same simulation as held-out draw " +
+                         std::to_string(it->second) + ": held-out draws are not independent" + why +
+                         "; give the task variables that vary (continuous distributions), or something random");
+      own.emplace(key, d);
+    }
+  }
 }
 
 }  // namespace benchmark_detail
