@@ -90,7 +90,8 @@ BenchmarkResult run_benchmark(const Suite& s, const BenchmarkOptions& opt) {
   if (opt.resume && fs::exists(design_path)) {
     const json d = load_json_file(design_path);
     if (!d.contains("fingerprint") || d["fingerprint"] != fp)
-      throw InputError("--resume: " + design_path + " belongs to another suite, profile or seed; run without --resume");
+      throw InputError("--resume: " + design_path +
+                       " belongs to another suite, profile, seed or plug-in file (--plugin); run without --resume");
     for (std::size_t t = 0; t < nt; ++t)
       for (const auto& term : s.controllers[0].tune[t].terms) {
         const json& e = d["normalisation"][s.tasks[t].name][metric_name(term.metric)];
@@ -125,7 +126,8 @@ BenchmarkResult run_benchmark(const Suite& s, const BenchmarkOptions& opt) {
   {
     ProgressBar bar("benchmark tune", opt.progress && writer);
     double done = 0;
-    const double total = static_cast<double>(nc) * static_cast<double>(K) * static_cast<double>(s.profile.budget + 1);
+    const double total = static_cast<double>(nc) * static_cast<double>(K) * static_cast<double>(s.profile.budget + 1) *
+                         static_cast<double>(trefs.size());  // draws (simulations)
     for (std::size_t c = 0; c < nc; ++c)
       for (long k = 0; k < K; ++k) {
         tunes[c].push_back(tune_seed(s, norms, c, k, opt, bar, done, total));
@@ -157,7 +159,13 @@ BenchmarkResult run_benchmark(const Suite& s, const BenchmarkOptions& opt) {
         if (reused) {
           ++res.replayed;
         } else {
-          out = draw_rows(s, norms, c, st.seed, refs, run_refs(s, c, &x, refs, opt.threads));
+          const double before = done;
+          const std::string note = s.controllers[c].name + " seed " + std::to_string(k);
+          out = draw_rows(s, norms, c, st.seed, refs, run_refs(s, c, &x, refs, opt.threads, [&] {
+                            done += 1;
+                            bar.update(done, total, note);
+                          }));
+          done = before;
           res.runs += static_cast<long>(refs.size());
           if (writer) {
             fs::create_directories(fs::path(path).parent_path());

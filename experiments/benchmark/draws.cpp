@@ -7,7 +7,12 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "core/interrupt.hpp"
 #include "experiments/benchmark/internal.hpp"
+#include "experiments/exec/task_distributor.hpp"
+#include "experiments/exec/task_pool.hpp"
+#include "experiments/run/run.hpp"
+#include "experiments/sim/scenario.hpp"
 #include "experiments/tune/internal.hpp"
 
 namespace usv {
@@ -34,12 +39,45 @@ const RunDraw& draw_of(const Suite& s, const DrawRef& r) {
   return r.heldout ? t.heldout[r.index] : t.train[r.index];
 }
 
+namespace {
+std::string draw_label(const Suite& s, const DrawRef& r) {
+  return "task " + s.tasks[r.task].name + ", " + (r.heldout ? "held-out" : "training") + " draw " +
+         std::to_string(r.index) + " (seed " + std::to_string(draw_of(s, r).seed) + ")";
+}
+}  // namespace
+
 std::vector<RunMetrics> run_refs(const Suite& s, std::size_t c, const std::vector<double>* gains,
-                                 const std::vector<DrawRef>& refs, int threads) {
-  return run_metrics(static_cast<long>(refs.size()), threads, [&](long i) {
+                                 const std::vector<DrawRef>& refs, int threads, const std::function<void()>& on_draw) {
+  // A failure inside a run (a plug-in's compute that throws) names the draw and the controller.
+  auto task = [&](long i) {
     const DrawRef& r = refs[static_cast<std::size_t>(i)];
-    return controller_scenario(s, c, r.task, draw_of(s, r).scenario, gains);
-  });
+    RunMetrics m;
+    try {
+      m = run_in_memory(build_scenario(controller_scenario(s, c, r.task, draw_of(s, r).scenario, gains))).metrics;
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const InputError& e) {
+      throw InputError(draw_label(s, r) + ", controller " + s.controllers[c].name + ": " + e.what());
+    } catch (const std::exception& e) {
+      throw std::runtime_error(draw_label(s, r) + ", controller " + s.controllers[c].name + ": " + e.what());
+    }
+    return m;
+  };
+  const long n = static_cast<long>(refs.size());
+  TaskDistributor& dist = task_distributor(threads);
+  if (dist.processes() == 1)  // consume runs under one lock: on_draw one call at a time
+    return run_tasks<RunMetrics>(n, threads, task, [&](long, const RunMetrics&) {
+      if (on_draw) on_draw();
+    });
+  // Every rank receives every draw's metrics in draw order (run_metrics of experiments/tune/tune.hpp).
+  const std::vector<std::string> all = dist.map_all(n, [&](long i) { return tune_detail::encode_metrics(task(i)); });
+  std::vector<RunMetrics> out;
+  out.reserve(all.size());
+  for (const auto& b : all) {
+    out.push_back(tune_detail::decode_metrics(b));
+    if (on_draw) on_draw();
+  }
+  return out;
 }
 
 double draw_score(const Suite& s, const Norms& n, std::size_t t, const RunMetrics& m) {

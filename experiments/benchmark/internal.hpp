@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,9 +35,13 @@ struct NormSource {
 };
 
 // Controller c on the draws (gains null: the task scenario's own gains); metrics in draw order,
-// the same bits at any thread and rank count (run_metrics of experiments/tune/tune.hpp).
+// the same bits at any thread and rank count (as run_metrics of experiments/tune/tune.hpp).
+// on_draw (when given) is called once per finished draw, one call at a time (progress); under
+// usvbench-mpi once per draw after the batch. An error in a run names the task, the draw and
+// the controller.
 std::vector<RunMetrics> run_refs(const Suite& s, std::size_t c, const std::vector<double>* gains,
-                                 const std::vector<DrawRef>& refs, int threads);
+                                 const std::vector<DrawRef>& refs, int threads,
+                                 const std::function<void()>& on_draw = {});
 // The score of one draw of task t (tune's J_d with the task's normalisers).
 double draw_score(const Suite& s, const Norms& n, std::size_t t, const RunMetrics& m);
 // The training objective: per task the mean score of its draws, then the task-weighted mean.
@@ -66,7 +71,7 @@ struct SeedTune {
   long replayed = 0, simulated = 0;
 };
 // Controller c from tuning seed s.seed + k; journal DIR/tuning/<c>/seed<k>.journal.csv.
-// `bar` counts evaluations over the whole tuning stage (done is advanced here).
+// `bar` counts draws (simulations) over the whole tuning stage (done is advanced here, per draw).
 SeedTune tune_seed(const Suite& s, const Norms& n, std::size_t c, long k, const BenchmarkOptions& opt,
                    ProgressBar& bar, double& done, double total);
 

@@ -114,6 +114,17 @@ SeedTune tune_seed(const Suite& s, const Norms& n, std::size_t c, long k, const 
   std::map<std::vector<double>, Objective> cache;
   std::size_t replay = 0;
   char note[96];
+  // The bar counts draws (simulations), so a long evaluation shows movement; a replayed or
+  // cached evaluation advances it by its draws at once.
+  const double per_eval = static_cast<double>(refs.size());
+  auto show = [&] {
+    if (st.rows.empty())
+      std::snprintf(note, sizeof note, "%s seed %ld start", s.controllers[c].name.c_str(), k);
+    else
+      std::snprintf(note, sizeof note, "%s seed %ld best %.6g", s.controllers[c].name.c_str(), k,
+                    st.rows[st.best].objective.value);
+    bar.update(done, total, note);
+  };
 
   auto evaluate = [&](const std::vector<double>& x, const std::string& phase) -> double {
     throw_if_interrupted();
@@ -129,7 +140,12 @@ SeedTune tune_seed(const Suite& s, const Norms& n, std::size_t c, long k, const 
     } else if (auto it = cache.find(x); it != cache.end()) {
       r.objective = it->second;
     } else {
-      r.objective = weighted_objective(s, n, refs, run_refs(s, c, &x, refs, opt.threads));
+      const double before = done;
+      r.objective = weighted_objective(s, n, refs, run_refs(s, c, &x, refs, opt.threads, [&] {
+                                         done += 1;
+                                         show();
+                                       }));
+      done = before;  // the evaluation's draws are counted below, whatever the batch reported
       st.simulated += static_cast<long>(refs.size());
     }
     if (writer) {
@@ -145,10 +161,8 @@ SeedTune tune_seed(const Suite& s, const Norms& n, std::size_t c, long k, const 
     cache.emplace(x, r.objective);
     st.rows.push_back(r);
     if (r.objective.value < st.rows[st.best].objective.value) st.best = st.rows.size() - 1;
-    done += 1;
-    std::snprintf(note, sizeof note, "%s seed %ld best %.6g", s.controllers[c].name.c_str(), k,
-                  st.rows[st.best].objective.value);
-    bar.update(done, total, note);
+    done += per_eval;
+    show();
     return r.objective.value;
   };
 
@@ -176,7 +190,7 @@ SeedTune tune_seed(const Suite& s, const Norms& n, std::size_t c, long k, const 
   }
   throw_if_interrupted();
   // Evaluations the budget did not use (an early NLopt stop) still count in the bar's total.
-  done += std::max(0.0, static_cast<double>(budget + 1) - static_cast<double>(st.rows.size()));
+  done += per_eval * std::max(0.0, static_cast<double>(budget + 1) - static_cast<double>(st.rows.size()));
   if (jf) jf->close();
   return st;
 }
