@@ -87,6 +87,11 @@ void read_design(Inputs& in, const std::string& file) {
     if (!n.is_number_integer() || n.get<long long>() < 1 || n.get<long long>() > 100000000)
       bad(file, "tasks.heldout.draws", "must be a positive integer (task " + ti.name + ")");
     ti.heldout = n.get<int>();
+    if (const json* tr = json_at(t, "train.draws")) {
+      if (!tr->is_number_integer() || tr->get<long long>() < 0 || tr->get<long long>() > 100000000)
+        bad(file, "tasks.train.draws", "must be a non-negative integer (task " + ti.name + ")");
+      ti.train = tr->get<int>();
+    }
     if (task_index(in, ti.name) >= 0) bad(file, "tasks.name", "names " + ti.name + " twice");
     in.tasks.push_back(ti);
   }
@@ -169,8 +174,15 @@ void read_per_draw(Inputs& in, const std::string& file) {
     const auto v = split_csv(line);
     if (v.size() != header.size())
       bad(file, where + "columns", std::to_string(v.size()) + " cells, the header has " + std::to_string(header.size()));
-    if (v[col["split"]] == "train") continue;
-    if (v[col["split"]] != "heldout") bad(file, where + "split", "must be train or heldout (got " + v[col["split"]] + ")");
+    const bool train = v[col["split"]] == "train";
+    if (!train && v[col["split"]] != "heldout")
+      bad(file, where + "split", "must be train or heldout (got " + v[col["split"]] + ")");
+    if (v[col["status"]] != "ok" && v[col["status"]] != "diverged")
+      bad(file, where + "status", "must be ok or diverged (got " + v[col["status"]] + ")");
+    if (col.count("draw_seed") &&
+        (v[col["draw_seed"]].empty() || v[col["draw_seed"]].size() > 20 ||
+         v[col["draw_seed"]].find_first_not_of("0123456789") != std::string::npos))
+      bad(file, where + "draw_seed", "must be an integer in [0, 2^64 - 1] (got " + v[col["draw_seed"]] + ")");
     const int t = task_index(in, v[col["task"]]);
     if (t < 0) bad(file, where + "task", v[col["task"]] + " is not a task of design.json");
     const int c = controller_index(in, v[col["controller"]]);
@@ -179,8 +191,20 @@ void read_per_draw(Inputs& in, const std::string& file) {
     if (ks == seed_of.end()) bad(file, where + "tuning_seed", v[col["tuning_seed"]] + " is not among tuning_seeds");
     bool ok = true;
     const double draw = cell_number(v[col["draw"]], ok);
-    if (!ok || !(draw >= 0) || draw >= in.tasks[static_cast<std::size_t>(t)].heldout || draw != std::floor(draw))
-      bad(file, where + "draw", "must be an integer in [0, heldout.draws) (got " + v[col["draw"]] + ")");
+    const TaskInfo& ti = in.tasks[static_cast<std::size_t>(t)];
+    const double draws = train ? (ti.train >= 0 ? ti.train : 1e300) : ti.heldout;
+    if (!ok || !(draw >= 0) || draw >= draws || draw != std::floor(draw))
+      bad(file, where + "draw", std::string("must be an integer in [0, ") + (train ? "train" : "heldout") +
+                                    ".draws) (got " + v[col["draw"]] + ")");
+    if (train) {  // training rows are not statistics, but a malformed one is still refused
+      const double score = cell_number(v[col["score"]], ok);
+      if (!ok || !std::isfinite(score)) bad(file, where + "score", "must be a finite number (got " + v[col["score"]] + ")");
+      for (const auto& mc : metric_cols) {
+        cell_number(v[mc.second], ok);
+        if (!ok) bad(file, where + header[mc.second], "must be a number or empty (got " + v[mc.second] + ")");
+      }
+      continue;
+    }
     DrawResult& r = in.heldout[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)]
                               [static_cast<std::size_t>(ks->second)][static_cast<std::size_t>(draw)];
     if (r.present) bad(file, where + "draw", "a second row for this task, controller, tuning seed and draw");

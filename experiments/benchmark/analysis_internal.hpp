@@ -30,6 +30,7 @@ struct TaskInfo {
   std::string name;
   double weight = 1;
   int heldout = 0;  // held-out draws 0..heldout-1
+  int train = -1;   // training draws 0..train-1 (-1: design.json does not say)
 };
 
 struct FamilyMember {
