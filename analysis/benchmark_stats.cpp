@@ -1,4 +1,5 @@
 #include "analysis/benchmark_stats.hpp"
+#include "analysis/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,6 @@ namespace usv::stats {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 
 void check_args(int resamples, double level, const char* who) {

@@ -1,4 +1,5 @@
 #include "analysis/claims.hpp"
+#include "analysis/numbers.hpp"
 
 #include <cmath>
 #include <limits>
@@ -9,7 +10,6 @@ namespace usv {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* kPrimary[] = {"straight", "circle"};
 const char* kChannel[] = {"u", "v", "r"};
 const Metric kDistError[] = {Metric::dist_rms_error_u, Metric::dist_rms_error_v, Metric::dist_rms_error_r};

@@ -1,4 +1,5 @@
 #include "analysis/metrics.hpp"
+#include "analysis/numbers.hpp"
 
 #include <cmath>
 
@@ -138,10 +139,6 @@ RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
   return r;
 }
 
-namespace {
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-}  // namespace
-
 json metrics_json(const RunMetrics& m, const RunStatus& st, double settling_band, double velocity_band) {
   json j;
   j["diverged"] = st.diverged;
@@ -155,7 +152,7 @@ json metrics_json(const RunMetrics& m, const RunStatus& st, double settling_band
     if (std::string(d.unit) == "1" && d.better == Better::none && std::isfinite(v) && v == std::floor(v))
       j[d.name] = static_cast<long long>(v);
     else
-      j[d.name] = num(v);
+      j[d.name] = finite_or_null(v);
   }
   j["samples"] = st.samples;
   j["wall_seconds_per_simulated_second"] = st.t_end > 0 ? st.wall_seconds / st.t_end : 0.0;

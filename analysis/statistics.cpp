@@ -1,5 +1,6 @@
 // Summary statistics and paired tests; definitions in statistics.hpp.
 #include "analysis/statistics.hpp"
+#include "analysis/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,6 @@
 namespace usv::stats {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Percentile of an already sorted, non-empty sample.
 double percentile_sorted(const std::vector<double>& s, double p) {

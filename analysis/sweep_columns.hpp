@@ -20,6 +20,11 @@ namespace usv {
 // -inf for diverged; NaN where left out (invalid run, undefined metric).
 double encode_outcome(const RunRecord& r, Metric m);
 
+// The seed of one bootstrap stream of the summary, and the bootstrap CI of the
+// mean of finite samples: shared by summarise_sweep() and its column form.
+std::uint64_t bootstrap_seed(std::uint64_t master, const std::string& stream);
+stats::ConfidenceInterval finite_ci(const std::vector<double>& v, const stats::BootstrapParams& b, std::uint64_t seed);
+
 // Status of a (configuration, run) cell: -1 when there is no record, else the RowStatus.
 inline constexpr std::int8_t kNoRecord = -1;
 

@@ -1,5 +1,7 @@
 // Sweep statistics per configuration and paired comparisons; definitions in sweep_summary.hpp.
 #include "analysis/sweep_summary.hpp"
+#include "analysis/numbers.hpp"
+#include "analysis/sweep_columns.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +12,6 @@
 
 namespace usv {
 
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 std::uint64_t bootstrap_seed(std::uint64_t master, const std::string& stream) {
   return rng::derive_seed(master, stream.c_str());
 }
@@ -20,7 +19,6 @@ std::uint64_t bootstrap_seed(std::uint64_t master, const std::string& stream) {
 stats::ConfidenceInterval finite_ci(const std::vector<double>& v, const stats::BootstrapParams& b, std::uint64_t seed) {
   return stats::bootstrap_mean_ci(v, b.resamples, b.level, seed);
 }
-}  // namespace
 
 const char* row_status_name(RowStatus s) {
   switch (s) {

@@ -3,6 +3,7 @@
 // handed to the same functions with the same bootstrap streams, so the two give
 // the same bits (tests/sweep_summary_test.cpp compares their files).
 #include "analysis/sweep_columns.hpp"
+#include "analysis/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,16 +15,6 @@
 namespace usv {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::uint64_t bootstrap_seed(std::uint64_t master, const std::string& stream) {
-  return rng::derive_seed(master, stream.c_str());
-}
-
-stats::ConfidenceInterval finite_ci(const std::vector<double>& v, const stats::BootstrapParams& b, std::uint64_t seed) {
-  return stats::bootstrap_mean_ci(v, b.resamples, b.level, seed);
-}
 
 // The inverse of encode_outcome; false where left out.
 bool decode(double v, stats::Outcome& o) {

@@ -1,5 +1,6 @@
 // summary.json/csv and paired.json/csv of a sweep (formats in sweep_summary.hpp and README.md).
 #include <cmath>
+#include "analysis/numbers.hpp"
 
 #include "analysis/sweep_summary.hpp"
 #include "core/params.hpp"
@@ -8,7 +9,6 @@ namespace usv {
 
 namespace {
 
-json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 std::string cell(double x) { return std::isfinite(x) ? format_number(x) : std::string(); }
 
 // A rank statistic: its value (null unless finite) and what it is.
@@ -27,13 +27,13 @@ json metric_json(const MetricSummary& m) {
   j["never"] = m.never;
   j["diverged"] = m.diverged;
   j["left_out"] = m.left_out;
-  j["mean"] = num(m.mean);
-  j["std"] = num(m.std);
-  j["mean_ci"] = {num(m.mean_ci.lower), num(m.mean_ci.upper)};
+  j["mean"] = finite_or_null(m.mean);
+  j["std"] = finite_or_null(m.std);
+  j["mean_ci"] = {finite_or_null(m.mean_ci.lower), finite_or_null(m.mean_ci.upper)};
   for (const auto& [name, q] : {std::pair<const char*, const std::optional<stats::Outcome>*>{"p5", &m.p5},
                                 {"median", &m.median},
                                 {"p95", &m.p95}}) {
-    j[name] = num(outcome_value(*q));
+    j[name] = finite_or_null(outcome_value(*q));
     j[std::string(name) + "_outcome"] = outcome_word(*q);  // finite | never | diverged | none (no runs)
   }
   return j;
@@ -53,7 +53,7 @@ std::string summary_json(const SweepSummary& s) {
     cj["ok"] = c.ok;
     cj["diverged"] = c.diverged;
     cj["invalid"] = c.invalid;
-    cj["divergence_rate"] = num(c.divergence_rate);
+    cj["divergence_rate"] = finite_or_null(c.divergence_rate);
     cj["divergence_rate_wilson95"] = {c.divergence_wilson95.lower, c.divergence_wilson95.upper};
     json mj;
     for (const auto& m : c.metrics) mj[metric_name(m.metric)] = metric_json(m);
@@ -97,11 +97,11 @@ std::string paired_json(const SweepSummary& s) {
     e["wins"] = p.wins;
     e["ties"] = p.ties;
     e["losses"] = p.losses;
-    e["win_rate"] = num(p.win_rate);  // fraction of runs where this configuration is better, ties 1/2
-    e["mean_difference"] = num(p.mean_difference);  // finite pairs only
-    e["difference_ci"] = {num(p.difference_ci.lower), num(p.difference_ci.upper)};
-    e["wilcoxon_p"] = p.in_family ? num(p.wilcoxon.p_value) : json(nullptr);
-    e["wilcoxon_p_holm"] = num(p.p_holm);
+    e["win_rate"] = finite_or_null(p.win_rate);  // fraction of runs where this configuration is better, ties 1/2
+    e["mean_difference"] = finite_or_null(p.mean_difference);  // finite pairs only
+    e["difference_ci"] = {finite_or_null(p.difference_ci.lower), finite_or_null(p.difference_ci.upper)};
+    e["wilcoxon_p"] = p.in_family ? finite_or_null(p.wilcoxon.p_value) : json(nullptr);
+    e["wilcoxon_p_holm"] = finite_or_null(p.p_holm);
     e["wilcoxon_exact"] = p.wilcoxon.exact;
     cs[s.configs[p.config]][metric_name(p.metric)] = e;
   }

@@ -29,6 +29,9 @@
 
 namespace usv::rng {
 
+// 2 pi, the range of a uniformly drawn phase.
+inline constexpr double kTwoPi = 6.283185307179586476925286766559;
+
 inline constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ULL;  // 2^64 / golden ratio, odd
 
 // The SplitMix64 output function (a bijection of 64-bit integers).

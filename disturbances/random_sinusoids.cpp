@@ -8,8 +8,6 @@
 namespace usv {
 
 namespace {
-const char* kChannels[3] = {"tau_du", "tau_dv", "tau_dr"};
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 void require_range(const std::string& path, const char* key, const std::vector<double>& r) {
   if (r.size() != 2) fail_key(path, key, "must be [min, max] (2 numbers, got " + std::to_string(r.size()) + ")");
@@ -48,7 +46,7 @@ RandomSinusoidsDisturbance::RandomSinusoidsDisturbance(const RandomSinusoidsPara
       SinusoidTerm term;
       term.amplitude = gen.uniform(cp.amplitude[0], cp.amplitude[1]);
       term.omega = gen.uniform(cp.omega[0], cp.omega[1]);
-      term.phase = gen.uniform(0.0, kTwoPi);
+      term.phase = gen.uniform(0.0, rng::kTwoPi);
       term.cosine = false;
       ch_[c].terms.push_back(term);
     }
@@ -62,9 +60,9 @@ std::unique_ptr<Disturbance> RandomSinusoidsDisturbance::from_json(const json& j
   ParamReader top(j, path);
   top.accept("type");
   for (int c = 0; c < 3; ++c) {
-    const json* cj = top.find(kChannels[c]);
+    const json* cj = top.find(kSinusoidChannels[c]);
     if (!cj) continue;
-    const std::string cpath = top.key_path(kChannels[c]);
+    const std::string cpath = top.key_path(kSinusoidChannels[c]);
     if (!cj->is_object()) throw InputError(cpath + ": must be an object {count, amplitude, omega, bias}");
     // Missing keys keep this channel's defaults.
     RandomSinusoidChannelParams cp = p.channel[c];
@@ -89,7 +87,7 @@ Vec3 RandomSinusoidsDisturbance::rate(double t) const {
 json RandomSinusoidsDisturbance::to_json() const {
   json j;
   j["type"] = "random_sinusoids";
-  for (int c = 0; c < 3; ++c) j[kChannels[c]] = write_params(p_.channel[c]);
+  for (int c = 0; c < 3; ++c) j[kSinusoidChannels[c]] = write_params(p_.channel[c]);
   return j;
 }
 

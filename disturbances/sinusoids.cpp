@@ -139,19 +139,15 @@ Vec3 SinusoidsGridEvaluator::eval(double t) {
 
 Vec3 SinusoidsDisturbance::rate(double t) const { return {ch_[0].rate(t), ch_[1].rate(t), ch_[2].rate(t)}; }
 
-namespace {
-const char* kChannels[3] = {"tau_du", "tau_dv", "tau_dr"};
-}
-
 std::unique_ptr<Disturbance> SinusoidsDisturbance::from_json(const json& j, const std::string& path) {
   if (!j.is_object()) throw InputError(path + ": must be a JSON object");
   ParamReader top(j, path);
   top.accept("type");
   std::array<SinusoidChannel, 3> ch;
   for (int c = 0; c < 3; ++c) {
-    const json* cj = top.find(kChannels[c]);
+    const json* cj = top.find(kSinusoidChannels[c]);
     if (!cj) continue;
-    const std::string cpath = top.key_path(kChannels[c]);
+    const std::string cpath = top.key_path(kSinusoidChannels[c]);
     if (!cj->is_object()) throw InputError(cpath + ": must be an object {scale, bias, terms}");
     ParamReader cr(*cj, cpath);
     cr("scale", ch[c].scale);
@@ -191,7 +187,7 @@ json SinusoidsDisturbance::to_json() const {
                        {"amplitude", k.amplitude},
                        {"omega", k.omega},
                        {"phase", k.phase}});
-    j[kChannels[c]] = {{"scale", ch_[c].scale}, {"bias", ch_[c].bias}, {"terms", terms}};
+    j[kSinusoidChannels[c]] = {{"scale", ch_[c].scale}, {"bias", ch_[c].bias}, {"terms", terms}};
   }
   return j;
 }

@@ -8,6 +8,9 @@
 
 namespace usv {
 
+// The JSON keys of the three body-frame channels, in the order of tau_d.
+inline constexpr const char* kSinusoidChannels[3] = {"tau_du", "tau_dv", "tau_dr"};
+
 // One term amplitude * f(omega t + phase), f = sin or cos.
 struct SinusoidTerm {
   double amplitude = 1.0;

@@ -10,7 +10,6 @@
 namespace usv {
 
 namespace {
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 double sinc(double u) { return std::fabs(u) < 1e-6 ? 1.0 - u * u / 6.0 : std::sin(u) / u; }
 // d/du sin(u)/u = (u cos u - sin u)/u^2; series -u/3 + u^3/30 near 0.
@@ -22,7 +21,7 @@ double sinc_prime(double u) {
 double depth_attenuation(double x) { return x < 1e-8 ? 1.0 - 0.5 * x : -std::expm1(-x) / x; }
 }  // namespace
 
-double WaveSpectrumParams::omega_p() const { return kTwoPi / tp; }
+double WaveSpectrumParams::omega_p() const { return rng::kTwoPi / tp; }
 double WaveSpectrumParams::omega_lo() const { return omega_min ? *omega_min : 0.5 * omega_p(); }
 double WaveSpectrumParams::omega_hi() const { return omega_max ? *omega_max : 4.0 * omega_p(); }
 
@@ -85,7 +84,7 @@ WaveSpectrumDisturbance::WaveSpectrumDisturbance(const WaveSpectrumParams& p, st
     // Two uniforms per component in both frequency modes, so the phases are
     // the same draws for "jittered" and "equal".
     const double u = gen.uniform();
-    const double phase = gen.uniform(0.0, kTwoPi);
+    const double phase = gen.uniform(0.0, rng::kTwoPi);
     WaveComponent& w = comp_[static_cast<std::size_t>(i)];
     w.omega = lo + (i + (p_.frequencies == "equal" ? 0.5 : u)) * dw;
     w.amplitude = std::sqrt(2.0 * p_.density(w.omega) * dw);

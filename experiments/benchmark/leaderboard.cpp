@@ -5,6 +5,7 @@
 // and the mean rank with its CI (bootstrap over draws), and the spread of the
 // held-out median score over the tuning seeds' gains.
 #include <cmath>
+#include "analysis/numbers.hpp"
 
 #include "analysis/benchmark_stats.hpp"
 #include "experiments/benchmark/analysis_internal.hpp"
@@ -12,8 +13,6 @@
 namespace usv::bench_analysis {
 
 namespace {
-
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json task_rows(const Inputs& in, int t) {
   const std::size_t nc = in.controllers.size();
@@ -39,14 +38,14 @@ json task_rows(const Inputs& in, int t) {
                    {"task", task_label(in, t)},
                    {"n", s[c].size()},
                    {"tuning_seed", json::parse(in.seeds[static_cast<std::size_t>(in.chosen[c])])},
-                   {"median_score", {{"estimate", num(med.estimate)}, {"lower", num(med.lower)}, {"upper", num(med.upper)}}},
+                   {"median_score", {{"estimate", finite_or_null(med.estimate)}, {"lower", finite_or_null(med.lower)}, {"upper", finite_or_null(med.upper)}}},
                    {"divergence_rate", {{"estimate", dn ? double(dk) / double(dn) : 0.0}, {"diverged", dk}, {"draws", dn},
                                         {"lower", wi.lower}, {"upper", wi.upper}}},
                    {"win_rate_vs_proposed", win},
                    {"p_rank1", ranks.p_first[c]},
                    {"mean_rank", {{"estimate", ranks.mean_rank[c]}, {"lower", ranks.rank_lower[c]},
                                   {"upper", ranks.rank_upper[c]}}},
-                   {"tuning_spread", {{"min", num(q[0])}, {"median", num(q[1])}, {"max", num(q[2])}}}});
+                   {"tuning_spread", {{"min", finite_or_null(q[0])}, {"median", finite_or_null(q[1])}, {"max", finite_or_null(q[2])}}}});
   }
   return out;
 }
