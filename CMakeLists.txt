@@ -131,7 +131,9 @@ list(REMOVE_ITEM USV_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(usvbench_cli STATIC ${USV_CLI_SOURCES})
 target_link_libraries(usvbench_cli PUBLIC usvbench_core PRIVATE CLI11::CLI11)
 target_compile_options(usvbench_cli PRIVATE ${USV_WARNINGS})
-if(USVBENCH_PCH)
+if(USVBENCH_PCH AND NOT USVBENCH_UNITY)
+  # With USVBENCH_UNITY the library is one translation unit: a header precompiled
+  # for it alone would be parsed once anyway, and cost its own 8 s first.
   target_precompile_headers(usvbench_cli PRIVATE ${USV_PCH_HEADERS} <CLI/CLI.hpp>)
 endif()
 if(USVBENCH_BUILD_BENCHMARKS)

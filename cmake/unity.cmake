@@ -1,8 +1,11 @@
 # USVBENCH_UNITY: one translation unit per folder (UNITY_BUILD_MODE GROUP).
 # A folder joins when no two of its sources define the same name in an
 # anonymous namespace or as a static function (a unity unit would see both).
-set(USV_UNITY_FOLDERS core plants references disturbances controllers observers integrators analysis
-    experiments/io experiments/exec experiments/sim experiments/run experiments/sweep
+# The hot path (plants, references, disturbances, controllers, observers,
+# integrators, experiments/sim) keeps one unit per source: in one unit per folder
+# GCC inlines differently (measured: binn_ntsm + neso 1311 instructions per
+# derivative against 1177, ntsm.exact 2300 against 1467).
+set(USV_UNITY_FOLDERS core analysis experiments/io experiments/exec experiments/run experiments/sweep
     experiments/montecarlo experiments/tune experiments/reproduce experiments/compare
     experiments/benchmark cli benchmarks)
 foreach(dir ${USV_UNITY_FOLDERS})

@@ -11,7 +11,7 @@ set -euo pipefail
 
 # The usvbench target and its figures. libbenchmark-dev and libgtest-dev are small and
 # configure asks for them by default (`usvbench bench`, the test targets).
-packages=(build-essential cmake libeigen3-dev nlohmann-json3-dev libnlopt-cxx-dev libcli11-dev
+packages=(build-essential cmake ninja-build libeigen3-dev nlohmann-json3-dev libnlopt-cxx-dev libcli11-dev
           libbenchmark-dev libgtest-dev python3-matplotlib python3-numpy)
 
 # With --test: one line per purpose; add a package to the line it serves.

@@ -15,7 +15,7 @@ const std::vector<std::string>& robustness_claim_ids() {
 
 std::vector<IntegratorVariant> robustness_variants(double dt) {
   return {{"RK4 dt/2", {"simulation.dt=" + format_number(dt / 2)}},
-          {"DP5 rtol = atol = 1e-8", {"simulation.integrator=\"dp5\"", "simulation.rtol=1e-8", "simulation.atol=1e-8"}}};
+          {"DP5 rtol = atol = 1e-6", {"simulation.integrator=\"dp5\"", "simulation.rtol=1e-6", "simulation.atol=1e-6"}}};
 }
 
 namespace {

@@ -1,6 +1,7 @@
 // Claims that rest on the control input (C4, C5, C6) re-evaluated with two
 // other accurate integrations of the same runs, RK4 at dt/2 and Dormand-Prince
-// 5(4) at rtol = atol = 1e-8. The yaw law's tau_r with the printed gains is
+// 5(4) at rtol = atol = 1e-6 (an error-controlled step, independent of the
+// fixed dt; 1e-8 costs ten times the CPU and moves no verdict). The yaw law's tau_r with the printed gains is
 // ill-conditioned (sig^(1/3) of ve' of order 1e-9): positions agree to below a
 // millimetre between such integrations while tau_r differs by tens of per cent,
 // so a verdict on tau that flips with the integrator is reported as not robust.

@@ -133,7 +133,7 @@ void write_report(const std::string& dir, const std::vector<ReproductionRun>& pl
     rows.push_back({c.id, c.claim, c.measurement, c.verdict, c.numbers, c.robustness.empty() ? "—" : c.robustness});
   r.table({"id", "claim", "measurement", "verdict", "numbers", "robust to the integrator?"}, rows);
   r.paragraph("Claims on the control input (" + std::to_string(robustness_claim_ids().size()) +
-              " of them) are re-evaluated with RK4 at dt/2 and with Dormand-Prince 5(4) at rtol = atol = 1e-8: "
+              " of them) are re-evaluated with RK4 at dt/2 and with Dormand-Prince 5(4) at rtol = atol = 1e-6: "
               "tau_r of the proposed law with the printed gains is ill-conditioned (its yaw term takes sig^(1/3) of "
               "ve', which is of order 1e-9), so positions agree to below a millimetre between accurate integrations "
               "while tau_r may not. A verdict that changes is marked NOT ROBUST with the numbers behind it.");
