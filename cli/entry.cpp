@@ -3,6 +3,7 @@
 // codes (cli/commands.hpp, README.md). usvbench's main() (cli/main.cpp) and
 // usvbench-mpi's (experiments/exec/mpi/mpi_main.cpp) call it.
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
@@ -22,6 +23,26 @@
 using namespace usv::cli;
 
 int usv::cli::run(int argc, char** argv) { return run(argc, argv, nullptr); }
+
+int usv::cli::preload_plugins(int argc, char** argv, std::string* message) {
+  try {
+    const std::size_t earlier = loaded_plugins().size();
+    for (int i = 1; i < argc && std::strncmp(argv[i], "--plugin", 8) == 0; ++i) {
+      std::string path;
+      if (std::strcmp(argv[i], "--plugin") == 0 && i + 1 < argc)
+        path = argv[++i];
+      else if (std::strncmp(argv[i], "--plugin=", 9) == 0)
+        path = argv[i] + 9;
+      else
+        break;  // not a --plugin option, or one without its path: run() reports it
+      if (!loaded_before(path, earlier)) load_plugin(path);
+    }
+  } catch (const usv::InputError& e) {
+    if (message) *message = capped(e.what());
+    return kExitBadInput;
+  }
+  return 0;
+}
 
 int usv::cli::run(int argc, char** argv, std::string* message) {
   // A failure's line: on stderr as "usvbench: <prefix><text><suffix>", or its text into *message.
@@ -69,7 +90,9 @@ int usv::cli::run(int argc, char** argv, std::string* message) {
   try {
     usv::set_progress_mode(usv::parse_progress_mode(progress_opt));
     usv::check_data_dir_override();  // a bad USVBENCH_DATA_DIR stops every command before it writes
-    for (const auto& p : plugin_paths) load_plugin(p);  // before the command reads a scenario
+    const std::size_t earlier = loaded_plugins().size();
+    for (const auto& p : plugin_paths)  // before the command reads a scenario
+      if (!loaded_before(p, earlier)) load_plugin(p);
     for (const auto& c : commands)  // exactly one subcommand is parsed (require_subcommand(1))
       if (c->parsed()) return c->run();
   } catch (const usv::Interrupted& e) {

@@ -15,4 +15,12 @@ int run(int argc, char** argv);
 // raises it). Left empty on success.
 int run(int argc, char** argv, std::string* message);
 
+// Loads the plug-ins of the leading `--plugin PATH` / `--plugin=PATH` options
+// of argv (usvbench-mpi: every rank, before a command that runs on rank 0
+// only); 0, or 2 with the refusal in *message. A plug-in loaded by an earlier
+// call in this process (this one, an earlier run() of the Python module) is
+// not loaded again by run(); the same file twice on one command line is a
+// duplicate.
+int preload_plugins(int argc, char** argv, std::string* message);
+
 }  // namespace usv::cli

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <set>
 
@@ -70,6 +71,8 @@ class Collector final : public PluginRegistrar {
     const std::string type = std::string(family) + " " + name;
     if (name.empty())
       problems.push_back("an empty " + std::string(family) + " type name");
+    else if (std::string(family) == "controller" && name == kReservedControllerType)
+      problems.push_back("the controller type name \"" + name + "\" is reserved for controllers written in Python");
     else if (taken)
       problems.push_back("duplicate " + std::string(family) + " type \"" + name + "\" (already registered by " + by + ")");
     else if (!seen_.insert(type).second)
@@ -81,10 +84,29 @@ class Collector final : public PluginRegistrar {
   std::set<std::string> seen_;
 };
 
+// The plug-in's references to the library resolve against the global scope.
+// The executables export their symbols there (ENABLE_EXPORTS). A shared object
+// that links the library (the Python module _usvbench, which Python loads with
+// RTLD_LOCAL) is not in it: it is promoted once, by reopening itself with
+// RTLD_NOLOAD | RTLD_GLOBAL, before its first plug-in. For the executable this
+// finds no object by that name and changes nothing.
+void make_library_global() {
+  static const char anchor = 0;  // an object of the library, to find the file it is in
+  static const bool done = [] {
+    Dl_info info{};
+    if (::dladdr(&anchor, &info) != 0 && info.dli_fname)
+      if (void* self = ::dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_GLOBAL)) (void)self;  // kept open
+    ::dlerror();  // a miss leaves no error behind for the plug-in's dlopen
+    return true;
+  }();
+  (void)done;
+}
+
 }  // namespace
 
 void load_plugin(const std::string& path) {
   check_file(path);
+  make_library_global();
   // A name without a slash would be searched for on the library path: load the file named.
   const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
   void* h = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -127,5 +149,14 @@ void load_plugin(const std::string& path) {
 }
 
 const std::vector<LoadedPlugin>& loaded_plugins() { return plugins(); }
+
+bool loaded_before(const std::string& path, std::size_t first_n) {
+  const auto& p = plugins();
+  for (std::size_t i = 0; i < first_n && i < p.size(); ++i) {
+    std::error_code ec;
+    if (p[i].path == path || std::filesystem::equivalent(p[i].path, path, ec)) return true;
+  }
+  return false;
+}
 
 }  // namespace usv::cli

@@ -1,6 +1,7 @@
 // Loading `--plugin PATH.so` (cli/plugin_api.hpp, docs/extending.md).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,8 @@ void load_plugin(const std::string& path);
 
 // The plug-ins loaded so far, in loading order.
 const std::vector<LoadedPlugin>& loaded_plugins();
+
+// Whether one of the first `first_n` loaded plug-ins is the file at `path`.
+bool loaded_before(const std::string& path, std::size_t first_n);
 
 }  // namespace usv::cli

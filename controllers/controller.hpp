@@ -66,5 +66,11 @@ const ControllerRegistry& controller_registry();
 // came from (shown by `usvbench list`), e.g. the program's or the plug-in's name.
 void register_controller(const std::string& name, const std::string& description, ControllerRegistry::Factory factory,
                  const std::string& origin = "the program");
+// Removes a type registered by register_controller (the Python module's
+// controllers registered for one call); false if there is none.
+bool unregister_controller(const std::string& name);
+// The type name of a controller written in Python in a resolved scenario
+// (python/py_controller.hpp): reserved, register_controller refuses it.
+constexpr const char* kReservedControllerType = "python";
 
 }  // namespace usv

@@ -54,7 +54,12 @@ const ControllerRegistry& controller_registry() { return mutable_controller_regi
 
 void register_controller(const std::string& name, const std::string& description, ControllerRegistry::Factory factory,
                  const std::string& origin) {
+  if (name == kReservedControllerType)
+    throw InputError("controller type \"" + name + "\" (from " + origin +
+                     "): the name is reserved for controllers written in Python (docs/python.md)");
   mutable_controller_registry().add_external(name, description, std::move(factory), origin);
 }
+
+bool unregister_controller(const std::string& name) { return mutable_controller_registry().remove_external(name); }
 
 }  // namespace usv

@@ -53,6 +53,15 @@ class Registry {
     entries_[name] = Entry{std::move(description), std::move(f), std::move(origin)};
   }
 
+  // Removes a type added by add_external (a built-in one stays); false if there is none.
+  // Like registration, only while no run builds a scenario.
+  bool remove_external(const std::string& name) {
+    auto it = entries_.find(name);
+    if (it == entries_.end() || it->second.origin == kBuiltIn) return false;
+    entries_.erase(it);
+    return true;
+  }
+
   // Builds from a section {"type": name, ...}; an unknown name lists the valid ones.
   std::unique_ptr<T> create(const json& section, const std::string& path, const Context& ctx,
                             const std::string& default_type) const {

@@ -7,7 +7,7 @@ set(USVBENCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
 set(USV_PY_BUILD_DIR ${PROJECT_BINARY_DIR}/python)
 
 pybind11_add_module(_usvbench MODULE NO_EXTRAS module.cpp py_controller.cpp array_recorder.cpp host_signals.cpp
-                    pursuit_law.cpp)
+                    pursuit_law.cpp py_plugins.cpp)
 target_link_libraries(_usvbench PRIVATE usvbench_cli)
 target_compile_options(_usvbench PRIVATE ${USV_WARNINGS})
 set_target_properties(_usvbench PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${USV_PY_BUILD_DIR}/usvbench)
@@ -28,6 +28,11 @@ if(USVBENCH_BUILD_TESTS)
   add_test(NAME Python.Pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  # The plug-ins of tests/CMakeLists.txt (los_pid_plugin, test_plugin_N) for test_plugins.py.
+  set(USV_PY_PLUGIN_ENV)
+  if(TARGET los_pid_plugin)
+    set(USV_PY_PLUGIN_ENV ";USVBENCH_TEST_PLUGIN_DIR=$<TARGET_FILE_DIR:los_pid_plugin>")
+  endif()
   set_tests_properties(Python.Pytest PROPERTIES TIMEOUT 900 LABELS python
-                       ENVIRONMENT "PYTHONPATH=${USV_PY_BUILD_DIR};USVBENCH_TEST_CLI=$<TARGET_FILE:usvbench>;USVBENCH_TEST_SOURCE_DIR=${PROJECT_SOURCE_DIR};USVBENCH_TEST_BUILD_DIR=${PROJECT_BINARY_DIR}")
+                       ENVIRONMENT "PYTHONPATH=${USV_PY_BUILD_DIR};USVBENCH_TEST_CLI=$<TARGET_FILE:usvbench>;USVBENCH_TEST_SOURCE_DIR=${PROJECT_SOURCE_DIR};USVBENCH_TEST_BUILD_DIR=${PROJECT_BINARY_DIR}${USV_PY_PLUGIN_ENV}")
 endif()

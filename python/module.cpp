@@ -25,6 +25,7 @@
 #include "observers/observer.hpp"
 #include "python/array_recorder.hpp"
 #include "python/host_signals.hpp"
+#include "python/py_plugins.hpp"
 #include "python/pursuit_law.hpp"
 #include "python/py_controller.hpp"
 #include "references/reference.hpp"
@@ -168,6 +169,7 @@ PYBIND11_MODULE(_usvbench, m) {
   m.def("defaults", &usv::python::defaults, py::arg("sets"));
   m.def("list_plugins", &usv::python::list_plugins);
   m.attr("version") = usv::cli::kVersion;
+  usv::python::bind_plugins(m);
   using usv::python::PursuitGains;
   py::class_<PursuitGains>(m, "PursuitGains", "The C++ twin of examples/python/prototype_controller.py's law")
       .def(py::init<>())

@@ -23,20 +23,22 @@ namespace usv::python {
 class PyController final : public Controller {
  public:
   // Reads state_size and the methods (GIL held); TypeError/ValueError on a
-  // missing method or a state_size out of 0..kMaxStateSize.
-  PyController(pybind11::object obj, const VirtualLawParams& guidance);
+  // missing method or a state_size that is no int in 0..kMaxStateSize.
+  // `resolved` is its to_json() (null: {"type": "python", "class": ...}).
+  PyController(pybind11::object obj, const VirtualLawParams& guidance, json resolved = json());
   ~PyController() override;
 
   int state_size() const override { return n_; }
   void init_state(const VesselState& x0, const RefPoint& ref0, double* xc) const override;
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
-  json to_json() const override;  // {"type": "python", "class": the class's qualified name}
+  json to_json() const override;  // `resolved`, or {"type": "python", "class": the class's qualified name}
 
  private:
   pybind11::object obj_, compute_, init_;
   int n_ = 0;
-  std::string class_name_;
+  std::string class_name_, compute_where_;  // the class; "controller CLASS.compute" for messages
+  json resolved_;
 };
 
 }  // namespace usv::python

@@ -114,6 +114,7 @@ TEST_F(PluginCli, EachRefusalIsExit2NamingThePluginAndTheReason) {
   expect_refused(plugin("test_plugin_4"), "has no symbol usvbench_plugin_api_version");
   expect_refused(plugin("test_plugin_5"), "duplicate controller type \"binn_ntsm\" (already registered by built-in)");
   expect_refused(plugin("test_plugin_6"), "undefined symbol: usvbench_no_such_function_anywhere");
+  expect_refused(plugin("test_plugin_8"), "the controller type name \"python\" is reserved");
   expect_refused((root_ / "missing.so").string(), "cannot be read (No such file or directory)");
   expect_refused(root_.string(), "is not a regular file");
   write_text(root_ / "text.so", "not a shared object\n");
@@ -175,6 +176,26 @@ TEST_F(PluginCli, AnMpiRankThatCannotLoadThePluginIsExit2OnEveryRankWithoutHangi
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;  // timeout's 124 would be a hang
   EXPECT_NE(r.err.find("its registration function returned 7"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out / "runs.csv"));
+}
+
+// A command that runs on rank 0 only (list, simulate) is refused too: every rank
+// loads the plug-ins first, and one that cannot makes every rank exit 2.
+TEST_F(PluginCli, AnMpiRankThatCannotLoadThePluginIsExit2ForRankZeroCommandsToo) {
+  const CliResult r = run_cli({"--plugin", plugin("test_plugin_7"), "list"}, "", mpi_launcher(2), USVBENCH_MPI_BINARY);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("rank 1: plug-in " + plugin("test_plugin_7") + ": its registration function returned 7"),
+            std::string::npos)
+      << r.err;
+  const fs::path out = root_ / "sim1";
+  const CliResult s = run_cli({"--plugin", plugin("test_plugin_7"), "simulate", paper("paper_straight"), "--set", kFast,
+                               "--out", out.string()},
+                              "", mpi_launcher(2), USVBENCH_MPI_BINARY);
+  EXPECT_EQ(s.exit_code, 2) << s.err;
+  EXPECT_FALSE(fs::exists(out));
+  // Loaded on every rank: list shows it once, from rank 0.
+  const CliResult ok = run_cli({"--plugin", plugin("test_plugin_1"), "list"}, "", mpi_launcher(2), USVBENCH_MPI_BINARY);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("test_pd"), std::string::npos) << ok.out;
 }
 #endif
 

@@ -119,8 +119,67 @@ def test_missing_methods_and_state_sizes_out_of_range_are_refused():
         usvbench.simulate(BASE, controller=NoCompute())
     with pytest.raises(TypeError, match="no method init_state"):
         usvbench.simulate(BASE, controller=NoInit())
-    with pytest.raises(ValueError, match="controller.state_size"):
+    with pytest.raises(ValueError, match=r"controller .*TooBig\.state_size: must be in 0\.\."):
         usvbench.simulate(BASE, controller=TooBig())
+
+
+@pytest.mark.parametrize("size", ["2", 2.0, True, None])
+def test_a_state_size_that_is_no_int_is_refused_naming_it(size):
+    class Sized:
+        state_size = size
+
+        def init_state(self, x, ref):
+            return [0.0, 0.0]
+
+        def compute(self, *a):
+            return 0.0, 0.0, [0.0, 0.0]
+
+    with pytest.raises(ValueError, match=r"controller .*Sized\.state_size: must be an int in 0\.\.\d+ \(got "):
+        usvbench.simulate(BASE, controller=Sized())
+
+
+@pytest.mark.parametrize("ret, expected", [
+    (None, r"must return \(tau_u, tau_r\[, xc_dot\[, diagnostics\]\]\), got NoneType"),
+    ("ab", r"must return .*got str"),
+    (("1.0", 0.0), r"tau_u: expected a real number, got str"),
+    ((0.0, [1.0]), r"tau_r: expected a real number, got list of 1"),
+    ((0.0, None), r"tau_r: expected a real number, got NoneType"),
+    ((0.0, 0.0, 5.0), r"xc_dot: expected a sequence of 0 real numbers \(state_size\), got float"),
+])
+def test_a_wrong_return_type_names_the_class_the_method_and_what_was_expected(ret, expected):
+    class Typed:
+        state_size = 0
+
+        def compute(self, t, x, ref, d_hat, xc):
+            return ret
+
+    with pytest.raises(ValueError, match=r"controller .*Typed\.compute: " + expected):
+        usvbench.simulate(BASE, controller=Typed())
+
+
+def test_a_wrong_state_derivative_names_the_item():
+    class OneState:
+        state_size = 1
+
+        def init_state(self, x, ref):
+            return ["zero"]
+
+        def compute(self, t, x, ref, d_hat, xc):
+            return 0.0, 0.0, [0.0]
+
+    with pytest.raises(ValueError, match=r"OneState\.init_state: the returned value\[0\]: expected a real number, got str"):
+        usvbench.simulate(BASE, controller=OneState())
+
+
+@pytest.mark.parametrize("scenario, key", [
+    ({"controller": {"lambda1": float("nan")}}, "controller.lambda1"),
+    ({"initial": {"eta": [0.0, float("inf"), 0.0]}}, r"initial.eta\[1\]"),
+])
+def test_a_non_finite_number_in_a_scenario_dict_names_its_key(scenario, key):
+    with pytest.raises(ValueError, match=key + r": must be a finite number \(got (nan|inf)\)"):
+        usvbench.simulate(scenario)
+    with pytest.raises(ValueError, match="controller.lambda1: must be a finite number"):
+        usvbench.simulate(BASE, set={"controller.lambda1": float("nan")})
 
 
 def test_the_measured_state_and_reference_reach_the_controller():

@@ -12,13 +12,15 @@ and return the folder's tables. While C++ runs the GIL is released and Ctrl-C st
 """
 
 import json
+import math
 import os
 import tempfile
 
 from . import _usvbench
 from ._tables import read_table, read_tables
 
-__all__ = ["simulate", "defaults", "list_plugins", "montecarlo", "tune", "benchmark", "run_cli", "pursuit_law_cpp",
+__all__ = ["simulate", "defaults", "list_plugins", "load_plugin", "montecarlo", "tune", "benchmark", "run_cli",
+           "pursuit_law_cpp",
            "data_path", "read_table", "read_tables", "SimulationResult", "CommandResult", "CommandError",
            "__version__"]
 
@@ -52,6 +54,24 @@ def data_path(rel):
     return os.path.join(d, rel)
 
 
+def _check_finite(value, key):
+    """JSON has no NaN or infinity: a ValueError naming the key of the first such number
+    (dotted path, list items as [i]), as the CLI names a bad key."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ValueError(f"{key}: must be a finite number (got {value!r})")
+    if isinstance(value, dict):
+        for k, v in value.items():
+            _check_finite(v, f"{key}.{k}" if key else str(k))
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            _check_finite(v, f"{key}[{i}]")
+
+
+def _dumps(value, key=""):
+    _check_finite(value, key)
+    return json.dumps(value, allow_nan=False)
+
+
 def _sets(set):
     """--set assignments from None, a "key=value" string, a list of them, or a dict
     {key: value} (values other than strings written as JSON)."""
@@ -60,7 +80,7 @@ def _sets(set):
     if isinstance(set, str):
         return [set]
     if isinstance(set, dict):
-        return [f"{k}={v if isinstance(v, str) else json.dumps(v, allow_nan=False)}" for k, v in set.items()]
+        return [f"{k}={v if isinstance(v, str) else _dumps(v, str(k))}" for k, v in set.items()]
     return [str(s) for s in set]
 
 
@@ -83,7 +103,7 @@ def simulate(scenario, set=None, controller=None):
     of the scenario's controller section, single-threaded. A divergence is no error: see
     .status["diverged"]."""
     if isinstance(scenario, dict):
-        source, is_path = json.dumps(scenario, allow_nan=False), False
+        source, is_path = _dumps(scenario), False
     else:
         source, is_path = os.fspath(scenario), True
     metrics, resolved, cols, status = _usvbench.simulate(source, is_path, _sets(set), controller)
@@ -110,6 +130,42 @@ def defaults(set=None):
 def list_plugins():
     """The registered plug-ins (`usvbench list`): family -> {name: description}."""
     return _usvbench.list_plugins()
+
+
+def load_plugin(path):
+    """Loads a C++ plug-in (a shared object, docs/extending.md) into this process, as
+    `usvbench --plugin PATH` does: its types are then usable by simulate, montecarlo, tune and
+    benchmark for the rest of the process. A file loaded before (here or by run_cli's
+    --plugin) is not loaded again. A refusal is a ValueError naming the plug-in and the reason."""
+    _usvbench.load_plugin(os.fspath(path))
+
+
+def _with_controllers(controllers, options, call):
+    """Runs call() with the Python controllers `controllers` ({type name: class or callable
+    making the controller from the section's keys}) registered as controller types, and
+    removed again afterwards. They run single-threaded: threads is 1 (anything else is a
+    ValueError)."""
+    if not controllers:
+        return call()
+    if not isinstance(controllers, dict):
+        raise ValueError("controllers: must be a dict {type name: class or callable} (got "
+                         f"{type(controllers).__name__})")
+    threads = options.get("threads")
+    if threads is not None and (isinstance(threads, bool) or threads != 1):
+        raise ValueError(f"threads: a controller written in Python runs single-threaded (got threads={threads!r}); "
+                         "leave threads out or give threads=1")
+    options["threads"] = 1
+    added = []
+    try:
+        for name, factory in controllers.items():
+            if not isinstance(name, str):
+                raise ValueError(f"controllers: a type name must be a string (got {name!r})")
+            _usvbench.register_controller(name, factory)
+            added.append(name)
+        return call()
+    finally:
+        for name in added:
+            _usvbench.unregister_controller(name)
 
 
 class CommandError(RuntimeError):
@@ -193,28 +249,32 @@ def _command(name, spec, out, options, use_pandas):
     with tempfile.TemporaryDirectory(prefix="usvbench-py-") as tmp:
         if isinstance(spec, dict):
             path = os.path.join(tmp, name + ".json")
+            text = _dumps(_absolute_paths(spec))
             with open(path, "w", encoding="utf-8") as f:
-                json.dump(_absolute_paths(spec), f, allow_nan=False)
+                f.write(text)
         else:
             path = os.fspath(spec)
         rc = run_cli([name, path, "--out", os.fspath(out)] + _option_args(options))
     return CommandResult(os.fspath(out), rc, read_tables(os.fspath(out), use_pandas))
 
 
-def montecarlo(sweep, out, use_pandas=None, **options):
+def montecarlo(sweep, out, use_pandas=None, controllers=None, **options):
     """`usvbench montecarlo SWEEP --out OUT ...` (docs/montecarlo.md): sweep a path or a dict;
     options runs, threads, seed, keep, force, resume, shard, stop_after, figures, progress,
-    replay, run, config. Returns a CommandResult (tables runs, summary, paired)."""
-    return _command("montecarlo", sweep, out, options, use_pandas)
+    replay, run, config. controllers: {type name: Python controller class or factory}, usable
+    by that type name in the sweep for this call (single-threaded). Returns a CommandResult
+    (tables runs, summary, paired)."""
+    return _with_controllers(controllers, options, lambda: _command("montecarlo", sweep, out, options, use_pandas))
 
 
-def tune(tune_file, out, use_pandas=None, **options):
+def tune(tune_file, out, use_pandas=None, controllers=None, **options):
     """`usvbench tune TUNE --out OUT ...` (docs/tuning.md): options budget, threads, seed,
-    resume, set, stop_after, figures, progress. Returns a CommandResult."""
-    return _command("tune", tune_file, out, options, use_pandas)
+    resume, set, stop_after, figures, progress; controllers as for montecarlo. Returns a
+    CommandResult."""
+    return _with_controllers(controllers, options, lambda: _command("tune", tune_file, out, options, use_pandas))
 
 
-def benchmark(suite, out, use_pandas=None, **options):
-    """`usvbench benchmark SUITE --out OUT ...` (the options of that subcommand). Returns a
-    CommandResult (tables per_draw, leaderboard, ...)."""
-    return _command("benchmark", suite, out, options, use_pandas)
+def benchmark(suite, out, use_pandas=None, controllers=None, **options):
+    """`usvbench benchmark SUITE --out OUT ...` (the options of that subcommand); controllers as
+    for montecarlo. Returns a CommandResult (tables per_draw, leaderboard, ...)."""
+    return _with_controllers(controllers, options, lambda: _command("benchmark", suite, out, options, use_pandas))

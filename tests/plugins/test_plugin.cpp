@@ -7,6 +7,7 @@
 //   5 a duplicate type name (binn_ntsm)
 //   6 a symbol the executable does not have (dlopen RTLD_NOW refuses it)
 //   7 refuses to register on MPI rank 1 (OMPI_COMM_WORLD_RANK), loads elsewhere
+//   8 the reserved controller type name "python" (the Python adapter's)
 #include <cstdlib>
 #include <cstring>
 
@@ -29,6 +30,8 @@ extern "C" __attribute__((visibility("default"))) int usvbench_plugin_register(u
   r.add_controller("binn_ntsm", "a second binn_ntsm", los_pid::make);
 #elif PLUGIN_VARIANT == 6
   if (usvbench_no_such_function_anywhere(1) == 0) return 1;
+#elif PLUGIN_VARIANT == 8
+  r.add_controller("python", "claims the Python adapter's name", los_pid::make);
 #elif PLUGIN_VARIANT == 7
   const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
   if (rank && std::strcmp(rank, "1") == 0) return 7;
