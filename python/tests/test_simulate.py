@@ -97,6 +97,10 @@ def test_a_scenario_that_is_no_object_and_a_missing_file_are_value_errors(tmp_pa
     assert str(e.value) == cli_error("simulate", tmp_path / "missing.json", "--out", tmp_path / "o")
 
 
+# The controller types of the test plug-ins (tests/plugins/, examples/out_of_tree_controller).
+PLUGIN_TYPES = {"los_pid", "test_pd"}
+
+
 def test_defaults_and_list_equal_the_cli(tmp_path):
     _, out, _ = run_cli("defaults", "--set", "controller.type=smc")
     same_bits(json.loads(out), usvbench.defaults(set="controller.type=smc"))
@@ -106,6 +110,8 @@ def test_defaults_and_list_equal_the_cli(tmp_path):
     for family, entries in plugins.items():
         assert f"{family}:" in listing
         for name, desc in entries.items():
+            if family == "controllers" and name in PLUGIN_TYPES and f"  {name} " not in listing:
+                continue  # loaded into this process by test_plugins.py; the child CLI has no --plugin
             assert f"  {name:<12} {desc}" in listing
     assert {"binn_ntsm", "smc", "nftsm"} <= set(plugins["controllers"])
 

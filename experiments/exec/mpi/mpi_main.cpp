@@ -37,6 +37,7 @@
 
 namespace usv::cli {
 int run(int argc, char** argv);  // cli/entry.hpp (cli/ is above this folder)
+int preload_plugins(int argc, char** argv, std::string* message);
 }
 
 namespace {
@@ -102,6 +103,29 @@ bool same_kind_on_every_rank(int rank, bool distributed, int argc, char** argv) 
   return false;
 }
 
+// Whether every rank loaded the plug-ins of the command line, before a command
+// that runs on rank 0 only (the distributed ones load them inside the set-up
+// check); a collective of every rank. Otherwise rank 0 prints the first
+// refusing rank's message.
+bool plugins_loaded_on_every_rank(int rank, int argc, char** argv) {
+  constexpr int kLen = 1024;
+  std::string message;
+  const int rc = usv::cli::preload_plugins(argc, argv, &message);
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  char mine[kLen] = {};
+  if (rc != 0) std::snprintf(mine, sizeof mine, "%s", message.empty() ? "a plug-in was refused" : message.c_str());
+  std::vector<char> all(static_cast<std::size_t>(kLen) * static_cast<std::size_t>(size));
+  MPI_Allgather(mine, kLen, MPI_CHAR, all.data(), kLen, MPI_CHAR, MPI_COMM_WORLD);
+  for (int r = 0; r < size; ++r) {
+    const char* m = all.data() + static_cast<std::size_t>(r) * kLen;
+    if (m[0] == '\0') continue;
+    if (rank == 0) std::fprintf(stderr, "usvbench-mpi: error: rank %d: %s\n", r, m);
+    return false;
+  }
+  return true;
+}
+
 // The first line of `fd`'s file that starts with "usvbench" (the message of
 // cli/main.cpp), without "usvbench: " or "usvbench: error: ", at most 1000 bytes.
 std::string first_message(int fd) {
@@ -152,7 +176,8 @@ int main(int argc, char** argv) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const bool distributed = distributed_command(argc, argv);
-  if (!same_kind_on_every_rank(rank, distributed, argc, argv)) {
+  if (!same_kind_on_every_rank(rank, distributed, argc, argv) ||
+      (!distributed && !plugins_loaded_on_every_rank(rank, argc, argv))) {
     MPI_Finalize();
     return 2;
   }
