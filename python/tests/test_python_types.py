@@ -114,3 +114,22 @@ def test_a_registered_name_is_refused_naming_it(tmp_path):
                                          r"TypeError: .*unexpected keyword argument 'nonsense'$"):
         usvbench.montecarlo(sweep("pursuit_py"), tmp_path / "c",
                             controllers={"pursuit_py": lambda **k: PURSUIT(VESSEL, nonsense=1, **k)}, figures=False)
+
+
+def test_benchmark_runs_a_python_controller_as_its_cpp_twin(tmp_path):
+    su = load_json(usvbench.data_path("suites/paper.json"))
+    su["tasks"] = [t for t in su["tasks"] if t["name"] == "straight"]
+    su["tasks"][0]["base"] = usvbench.data_path("scenarios/paper_straight.json")
+    params = tune_file(tmp_path, "pursuit_py")["parameters"]
+    su["proposed"] = "pursuit_py"
+    su["controllers"] = [{"name": t, "type": t, "controller": {"kp": 0.5, "kpsi": 1.5}, "parameters": params}
+                         for t in ("pursuit_py", "pursuit_cpp")]
+    su["profiles"]["quick"] = {"budget": 2, "tuning_seeds": 1, "train_draws": 1, "heldout": 8, "horizon_scale": 0.02}
+    r = usvbench.benchmark(su, tmp_path / "bench", controllers=FACTORIES, figures=False)
+    assert r.exit_code == 0
+    draws = r["per_draw"]
+    py, cpp = draws[draws["controller"] == "pursuit_py"], draws[draws["controller"] == "pursuit_cpp"]
+    assert len(py) == len(cpp) > 0
+    for c in draws.columns:
+        if draws[c].dtype.kind == "f" and "wall" not in c and "seconds" not in c:
+            assert py[c].to_numpy().tobytes() == cpp[c].to_numpy().tobytes(), c
