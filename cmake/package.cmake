@@ -2,6 +2,7 @@
 #   usvbench      bin/usvbench and share/usvbench (the runtime component)
 #   usvbench-mpi  bin/usvbench-mpi (when it is built)
 #   usvbench-dev  the library, its headers and the CMake package files
+#   python3-usvbench  the Python module in lib/python3/dist-packages (when it is built)
 # installed under /usr. The Depends are Debian's packages of the shared
 # libraries the executables load (tests/install/deb_test.sh checks every
 # NEEDED entry against them) and of the plotting scripts' Python modules.
@@ -40,5 +41,13 @@ if(TARGET usvbench-mpi)
   list(APPEND CPACK_COMPONENTS_ALL mpi)
   set(CPACK_DEBIAN_MPI_PACKAGE_NAME usvbench-mpi)
   set(CPACK_DEBIAN_MPI_PACKAGE_DEPENDS "usvbench (= ${PROJECT_VERSION}), ${USV_DEB_LIBS}${USV_DEB_MPI_LIBS}openmpi-bin")
+endif()
+if(TARGET _usvbench)
+  list(APPEND CPACK_COMPONENTS_ALL python)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-usvbench)
+  # The module is built for one interpreter version (its file name says cpython-3XY).
+  math(EXPR USV_PY_NEXT_MINOR "${Python_VERSION_MINOR} + 1")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS
+      "usvbench (= ${PROJECT_VERSION}), ${USV_DEB_LIBS}python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), python3 (<< ${Python_VERSION_MAJOR}.${USV_PY_NEXT_MINOR}), python3-numpy")
 endif()
 include(CPack)

@@ -15,6 +15,7 @@ import json
 import math
 import os
 import tempfile
+import threading
 
 from . import _usvbench
 from ._tables import read_table, read_tables
@@ -156,16 +157,20 @@ def _with_controllers(controllers, options, call):
                          "leave threads out or give threads=1")
     options["threads"] = 1
     added = []
-    try:
-        for name, factory in controllers.items():
-            if not isinstance(name, str):
-                raise ValueError(f"controllers: a type name must be a string (got {name!r})")
-            _usvbench.register_controller(name, factory)
-            added.append(name)
-        return call()
-    finally:
-        for name in added:
-            _usvbench.unregister_controller(name)
+    with _registering:  # the registry changes only while no other such call runs
+        try:
+            for name, factory in controllers.items():
+                if not isinstance(name, str):
+                    raise ValueError(f"controllers: a type name must be a string (got {name!r})")
+                _usvbench.register_controller(name, factory)
+                added.append(name)
+            return call()
+        finally:
+            for name in added:
+                _usvbench.unregister_controller(name)
+
+
+_registering = threading.Lock()
 
 
 class CommandError(RuntimeError):

@@ -2,8 +2,8 @@
 # Builds examples/out_of_tree_controller against a temporary prefix alone (the
 # source and build trees hidden where that is allowed, run_without_trees) and
 # runs its controller los_pid both ways: as a plug-in of the installed
-# usvbench (--plugin: simulate, montecarlo, tune, check-plugin; benchmark when
-# this usvbench has it) and as a program of its own, whose simulate must give
+# usvbench (--plugin: simulate, montecarlo, tune, check-plugin and a benchmark
+# suite with los_pid against binn_ntsm, quick profile) and as a program of its own, whose simulate must give
 # the plug-in's metrics byte for byte (but the wall-clock times).
 # usage: example_test.sh SOURCE_DIR BUILD_DIR [CMAKE_ARG...]
 . "$(dirname "$0")/common.sh"
@@ -40,6 +40,16 @@ tu["parameters"] = [{"key": "controller.kp_psi", "low": 0.05, "high": 1.0, "scal
                     {"key": "controller.lookahead", "low": 5, "high": 100, "scale": "log"}]
 tu["test"]["sweep"] = f"{tmp}/los_mc.json"
 json.dump(tu, open(f"{tmp}/los_tune.json", "w"), indent=2)
+# The installed suite cut to its straight task, los_pid (proposed) against binn_ntsm, at the
+# smallest sizes whose design check passes: F = 2 comparisons, 4 / 2^8 < 0.05 with 8 draws.
+su = json.load(open(f"{d}/suites/paper.json"))
+su["tasks"] = [t for t in su["tasks"] if t["name"] == "straight"]
+su["tasks"][0]["base"] = f"{d}/scenarios/paper_straight.json"
+su["proposed"] = "los_pid"
+su["controllers"] = [{"name": "los_pid", "type": "los_pid", "parameters": tu["parameters"]},
+                     next(c for c in su["controllers"] if c["name"] == "binn_ntsm")]
+su["profiles"]["quick"] = {"budget": 2, "tuning_seeds": 1, "train_draws": 1, "heldout": 8, "horizon_scale": 0.05}
+json.dump(su, open(f"{tmp}/los_suite.json", "w"), indent=2)
 PY
 
 mkdir "$TMP/work"
@@ -55,12 +65,8 @@ USVBENCH_DATA_DIR="$D" "$TMP/b/los_usvbench" simulate "$TMP/los_straight.json" -
   --out own >own.log 2>&1 || { cat own.log; exit 16; }
 \$U montecarlo "$TMP/los_mc.json" --runs 2 --out mc --no-figures --threads 2 >mc.log 2>&1 || { cat mc.log; exit 17; }
 \$U tune "$TMP/los_tune.json" --budget 3 --out tune --no-figures --threads 2 >tune.log 2>&1 || { cat tune.log; exit 18; }
-# usvbench benchmark is being built on another branch: say whether it is here.
-if "$P/bin/usvbench" --help | grep -qE '^  benchmark +'; then
-  echo "benchmark: present in this usvbench but not yet run by this test" >bench.txt
-else
-  echo "benchmark: not in this usvbench, skipped" >bench.txt
-fi
+\$U benchmark "$TMP/los_suite.json" --profile quick --out bench --no-figures --threads 2 >bench.log 2>&1 ||
+  { cat bench.log; exit 19; }
 EOF
 run_without_trees runs.sh "$SRC" "$BUILD"
 
@@ -82,5 +88,7 @@ print(f"los_pid final_ep = {v} m")
 sys.exit(0 if v < 1.0 else 1)
 PY
 grep -q "los_pid" mc/runs.csv || fail "mc/runs.csv has no los_pid row"
-cat bench.txt
+expect_file bench/design.json bench/leaderboard.csv
+grep -q "los_pid" bench/leaderboard.csv || fail "bench/leaderboard.csv has no los_pid row: $(cat bench/leaderboard.csv)"
+echo "benchmark: $(head -3 bench/leaderboard.csv | tr '\n' ' ')"
 echo "example_test: OK"
