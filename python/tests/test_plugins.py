@@ -74,3 +74,23 @@ def test_a_refused_plugin_is_a_value_error_naming_it(variant, reason):
     with pytest.raises(ValueError) as e:
         usvbench.run_cli(["--plugin", plugin(variant), "list"])
     assert reason in str(e.value)
+
+
+def test_the_plugin_needs_the_module_symbols_made_global():
+    """In a fresh process: Python loads _usvbench with RTLD_LOCAL, so the plug-in's
+    references to the library do not resolve by themselves (what failed before the loader
+    promoted the module); load_plugin makes them resolve."""
+    import subprocess
+    import sys
+    code = ("import ctypes, os, sys, usvbench\n"
+            "p = sys.argv[1]\n"
+            "try:\n"
+            "    ctypes.CDLL(p, mode=os.RTLD_NOW | os.RTLD_LOCAL)\n"
+            "    print('resolved alone')\n"
+            "except OSError as e:\n"
+            "    print('unresolved:', 'undefined symbol' in str(e))\n"
+            "usvbench.load_plugin(p)\n"
+            "print('loaded:', 'los_pid' in usvbench.list_plugins()['controllers'])\n")
+    out = subprocess.run([sys.executable, "-c", code, plugin("los_pid_plugin")], capture_output=True, text=True,
+                         check=True, timeout=120).stdout.split("\n")
+    assert out[:2] == ["unresolved: True", "loaded: True"], out
