@@ -88,8 +88,8 @@ class Collector final : public PluginRegistrar {
 // The executables export their symbols there (ENABLE_EXPORTS). A shared object
 // that links the library (the Python module _usvbench, which Python loads with
 // RTLD_LOCAL) is not in it: it is promoted once, by reopening itself with
-// RTLD_NOLOAD | RTLD_GLOBAL, before its first plug-in. For the executable this
-// finds no object by that name and changes nothing.
+// RTLD_NOLOAD | RTLD_GLOBAL, before its first plug-in. In an executable this
+// finds nothing or the executable itself, already global: no change.
 void make_library_global() {
   static const char anchor = 0;  // an object of the library, to find the file it is in
   static const bool done = [] {
