@@ -57,7 +57,7 @@ SuiteProfile read_profile(const json& j, const std::string& path) {
 json controller_scenario(const Suite& s, std::size_t c, std::size_t t, const json& draw_scenario,
                          const std::vector<double>* gains) {
   json spec = draw_scenario;
-  spec["controller"] = controller_section(s.controllers[c].section, draw_scenario);
+  spec["controller"] = task_controller_section(s.controllers[c].type, s.controllers[c].fixed, draw_scenario);
   if (gains) spec = candidate_scenario(s.controllers[c].tune[t], spec, *gains);
   return spec;
 }
@@ -169,9 +169,8 @@ Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOve
         fail_key(path + ".parameters." + std::to_string(k), "key", "only controller gains (controller.*) are tuned");
     }
     cr.finish();
-    c.section = CompareController{c.name, c.type, c.fixed, json(), TuneSpec{}};
     for (const auto& t : s.tasks) {
-      json tj = {{"base", t.scenario}, {"controller", controller_section(c.section, t.scenario)},
+      json tj = {{"base", t.scenario}, {"controller", task_controller_section(c.type, c.fixed, t.scenario)},
                  {"parameters", *params}, {"objective", *objective}, {"optimizer", optimizer}};
       try {
         c.tune.push_back(tune_from_json(tj, base_dir));

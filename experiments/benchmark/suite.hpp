@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "experiments/compare/compare.hpp"
 #include "experiments/sweep/sweep.hpp"
 #include "experiments/tune/tune.hpp"
 
@@ -38,7 +37,6 @@ struct SuiteTask {
 struct SuiteController {
   std::string name, type;
   json fixed;                   // controller keys fixed for this controller
-  CompareController section;    // for controller_section(): the virtual law and printed gains of a task
   std::vector<TuneSpec> tune;   // per task: parameters checked on that task's scenario
 };
 
@@ -65,6 +63,11 @@ struct SuiteOverrides {
 // training draw of any task (InputError naming the task).
 Suite load_suite(const std::string& path, const SuiteOverrides& o = {});
 Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOverrides& o = {});
+
+// The controller section of a controller of `type` on a task's scenario: the
+// scenario's virtual law (k1, k2, D, eq38_cross_gains) and, for binn_ntsm/ntsm
+// on a binn_ntsm/ntsm scenario, its printed gains; then `fixed`.
+json task_controller_section(const std::string& type, const json& fixed, const json& scenario);
 
 // The scenario one controller runs on one draw: the draw's scenario with the
 // controller's section and, when given, its tuned gains (tuned_keys order).
