@@ -93,7 +93,7 @@ file(GLOB USV_LIB_SOURCES CONFIGURE_DEPENDS
   observers/*.cpp integrators/*.cpp analysis/*.cpp
   experiments/io/*.cpp experiments/exec/*.cpp experiments/sim/*.cpp experiments/run/*.cpp
   experiments/sweep/*.cpp experiments/montecarlo/*.cpp experiments/tune/*.cpp
-  experiments/reproduce/*.cpp experiments/compare/*.cpp experiments/benchmark/*.cpp)
+  experiments/reproduce/*.cpp experiments/benchmark/*.cpp)
 add_library(usvbench_core STATIC ${USV_LIB_SOURCES})
 target_include_directories(usvbench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(usvbench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

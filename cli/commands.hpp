@@ -5,8 +5,9 @@
 // of `usvbench --help`.
 //   commands_run.cpp    list, simulate, defaults, reproduce
 //   commands_sweep.cpp  montecarlo, merge
-//   commands_tune.cpp   tune, compare
+//   commands_tune.cpp   tune
 //   commands_bench.cpp  bench
+//   commands_benchmark.cpp benchmark, compare (retired: the message only)
 //   commands_figures.cpp figures
 //   commands_plugin.cpp check-plugin
 //   options.cpp         checks of numeric options
@@ -31,7 +32,7 @@ inline constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitDive
 // The version `usvbench --version` prints (also an item of check_same_setup).
 inline constexpr const char* kVersion = "usvbench 0.1.0";
 
-// The help of the --progress option that simulate, reproduce, montecarlo, tune and compare share.
+// The help of the --progress option that simulate, reproduce, montecarlo, tune and benchmark share.
 inline constexpr const char* kProgressHelp =
     "auto (bar on a terminal, else a status line every 30 s), always (bar) or never";
 
@@ -83,7 +84,7 @@ CommandPtr setup_montecarlo(CLI::App& app, std::string& progress);
 CommandPtr setup_merge(CLI::App& app);
 CommandPtr setup_tune(CLI::App& app, std::string& progress);
 CommandPtr setup_bench(CLI::App& app);
-CommandPtr setup_compare(CLI::App& app, std::string& progress);
+CommandPtr setup_compare(CLI::App& app);
 CommandPtr setup_benchmark(CLI::App& app, std::string& progress);
 CommandPtr setup_figures(CLI::App& app);
 CommandPtr setup_check_plugin(CLI::App& app);

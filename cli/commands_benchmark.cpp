@@ -1,6 +1,7 @@
 // usvbench benchmark: the task suite (docs/benchmark.md): every controller
 // tuned on the training draws of every task from K tuning seeds, then run on
-// held-out draws; leaderboard, verdicts and report.
+// held-out draws; leaderboard, verdicts and report. usvbench compare, retired
+// in its favour, only says where the comparison went.
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -47,7 +48,31 @@ class BenchmarkCommand : public Command {
   }
 };
 
+// The former equal-budget comparison of a compare file: its 8 held-out draws and
+// 48-comparison family could not reach significance by construction. A one-task
+// suite is the same comparison with a design check (docs/benchmark.md
+// "One-task suites"); the shipped one is suites/straight.json.
+class RetiredCompareCommand : public Command {
+ public:
+  int run() override {
+    throw usv::InputError(
+        "compare: retired in favour of `usvbench benchmark`: a compare file is now a one-task suite, run with a "
+        "design check that refuses a held-out size which cannot reach significance; the former "
+        "tuning/fair_comparison.json is suites/straight.json: usvbench benchmark suites/straight.json --out DIR "
+        "(docs/benchmark.md, \"One-task suites\"); nothing was written");
+  }
+};
+
 }  // namespace
+
+CommandPtr setup_compare(CLI::App& app) {
+  auto c = std::make_unique<RetiredCompareCommand>();
+  c->sub = app.add_subcommand("compare",
+                              "Retired: prints where the fair comparison went (usvbench benchmark "
+                              "suites/straight.json, docs/benchmark.md) and exits 2");
+  c->sub->allow_extras();  // whatever a former invocation passes, the same message
+  return c;
+}
 
 CommandPtr setup_benchmark(CLI::App& app, std::string& progress) {
   auto c = std::make_unique<BenchmarkCommand>();

@@ -39,7 +39,7 @@ CommandPtr setup_figures(CLI::App& app) {
   auto c = std::make_unique<FiguresCommand>();
   auto* f = c->sub = app.add_subcommand(
       "figures",
-      "Draw again the figures of a result folder of reproduce, montecarlo, merge, tune, compare or bench "
+      "Draw again the figures of a result folder of reproduce, montecarlo, merge, tune, bench or benchmark "
       "(e.g. after matplotlib was missing or the drawing was interrupted)");
   f->add_option("dir", c->dir, "The result folder")->required();
   return c;

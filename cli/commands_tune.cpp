@@ -1,5 +1,4 @@
-// usvbench tune (controller gains with NLopt) and usvbench compare (every
-// controller tuned on the same budget, then a held-out paired sweep).
+// usvbench tune (controller gains with NLopt).
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -10,7 +9,6 @@
 #include "cli/commands.hpp"
 #include "core/io.hpp"
 #include "core/params.hpp"
-#include "experiments/compare/compare.hpp"
 #include "experiments/io/output_lock.hpp"
 #include "experiments/io/progress.hpp"
 #include "experiments/exec/task_distributor.hpp"
@@ -70,50 +68,6 @@ class TuneCommand : public Command {
   }
 };
 
-class CompareCommand : public Command {
- public:
-  std::string file;
-  usv::CompareOptions opt;
-  long budget = 0;
-  std::string seed;
-  bool no_figures = false;
-
-  int run() override {
-    std::optional<long> b;
-    std::optional<std::uint64_t> sd;
-    if (budget > 0) b = budget;
-    if (!seed.empty()) sd = usv::parse_seed(seed, "--seed");
-    usv::CompareSpec spec = usv::load_compare(file, b, sd);
-    opt.figures = !no_figures;
-    opt.progress = usv::progress_wanted();
-    std::vector<std::pair<std::string, std::string>> resolved;
-    for (const auto& c : spec.controllers)
-      for (auto& [k, v] : resolved_items(c.tune)) resolved.emplace_back(k + " of controller " + c.name, v);
-    resolved.emplace_back("the resolved held-out sweep (test.sweep, test.seed, test.draws)",
-                          digest(spec.test_sweep.dump() + " " + std::to_string(spec.test_seed) + " " +
-                                 std::to_string(spec.test_draws)));
-    check_same_setup(*this, opt.threads, {file}, resolved);
-    std::optional<usv::OutputLock> lock;  // under usvbench-mpi only the writer rank holds the folder
-    if (usv::task_distributor(opt.threads).is_writer()) lock.emplace(opt.out, usv::ResultKind::compare);
-    const auto r = usv::compare(std::move(spec), opt);
-    for (const auto& c : r.controllers) {
-      std::printf("compare: %-10s %ld evaluations; objective on train %.6g -> %.6g", c.name.c_str(),
-                  c.tune.evaluations, c.tune.train_start, c.tune.train_best);
-      if (c.tune.test_start) std::printf(", on test %.6g -> %.6g", *c.tune.test_start, *c.tune.test_best);
-      std::printf("\n");
-    }
-    if (!r.complete) {
-      std::fprintf(stderr, "compare: stopped before the end of a tune; finish with --resume\n");
-      return kExitIncomplete;
-    }
-    std::string changed;
-    for (const auto& id : r.changed_claims) changed += (changed.empty() ? "" : ", ") + id;
-    std::printf("compare: %.1f s; claims changing verdict under tuned gains: %s; report in %s/report.md\n",
-                r.wall_seconds, changed.empty() ? "none" : changed.c_str(), opt.out.c_str());
-    return kExitOk;
-  }
-};
-
 }  // namespace
 
 CommandPtr setup_tune(CLI::App& app, std::string& progress) {
@@ -135,24 +89,6 @@ CommandPtr setup_tune(CLI::App& app, std::string& progress) {
       ->check(integer_in(1, 1000000000L));
   tn->add_flag("--no-figures", c->no_figures, "Skip the tracks and matplotlib figures");
   tn->add_option("--progress", progress, kProgressHelp);
-  return c;
-}
-
-CommandPtr setup_compare(CLI::App& app, std::string& progress) {
-  auto c = std::make_unique<CompareCommand>();
-  auto* cmp = c->sub =
-      app.add_subcommand("compare",
-                         "Fair comparison: every controller tunes its own gains (same objective, draws, budget), "
-                         "then runs on the same held-out draws; claims re-evaluated (docs/tuning.md)");
-  cmp->add_option("compare", c->file, "Compare file (JSON, docs/tuning.md)")->required();
-  cmp->add_option("--out,-o", c->opt.out, "Output folder")->required();
-  cmp->add_option("--budget", c->budget, "Evaluations per controller (overrides optimizer.budget)")
-      ->check(integer_in(1, 1000000000L));
-  cmp->add_option("--threads", c->opt.threads, "Worker threads (0 = all cores)")->check(integer_in(0, 1024));
-  cmp->add_option("--seed", c->seed, "NLopt seed (overrides optimizer.seed)")->check(seed_value());
-  cmp->add_flag("--resume", c->opt.resume, "Continue the tunes and the held-out sweep from their journals");
-  cmp->add_flag("--no-figures", c->no_figures, "Skip the tracks and matplotlib figures");
-  cmp->add_option("--progress", progress, kProgressHelp);
   return c;
 }
 

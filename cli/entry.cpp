@@ -52,7 +52,7 @@ int usv::cli::run(int argc, char** argv, std::string* message) {
   commands.push_back(setup_merge(app));
   commands.push_back(setup_tune(app, progress_opt));
   commands.push_back(setup_bench(app));
-  commands.push_back(setup_compare(app, progress_opt));
+  commands.push_back(setup_compare(app));
   commands.push_back(setup_benchmark(app, progress_opt));
   commands.push_back(setup_figures(app));
   commands.push_back(setup_check_plugin(app));

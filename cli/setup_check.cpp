@@ -1,5 +1,5 @@
 // check_same_setup of cli/commands.hpp: the set-up items of montecarlo, tune
-// and compare, compared over the ranks of an MPI job by the installed
+// and benchmark, compared over the ranks of an MPI job by the installed
 // TaskDistributor before anything is written.
 #include <cstdint>
 #include <cstdio>

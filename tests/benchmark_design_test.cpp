@@ -24,8 +24,8 @@ TEST(BenchmarkDesign, NormalApproximationMatchesScipy) {
   EXPECT_NEAR(wilcoxon_smallest_p(128) / 9.625835953810687e-23, 1.0, 1e-9);
 }
 
-TEST(BenchmarkDesign, HolmFamilyOfCompareCannotConclude) {
-  // tuning/fair_comparison.json: 8 held-out draws, 3 controllers x 16 metrics.
+TEST(BenchmarkDesign, HolmFamilyOfTheFormerCompareCannotConclude) {
+  // The design of the retired `usvbench compare`: 8 held-out draws, 3 controllers x 16 metrics.
   EXPECT_DOUBLE_EQ(smallest_attainable_holm_p(8, 48), 0.375);
   EXPECT_DOUBLE_EQ(smallest_attainable_holm_p(4, 48), 1.0);  // capped
   EXPECT_LT(smallest_attainable_holm_p(128, 18), 1e-20);

@@ -119,17 +119,6 @@ TEST_F(CliTest, AScriptThatFailsNamesItsReasonNotAGuess) {
   EXPECT_EQ(f.err.find("draw the figures with"), std::string::npos) << "no advice to run itself again: " << f.err;
 }
 
-TEST_F(CliTest, CompareFolderEntriesMustBeSafeFolderNames) {
-  const fs::path cmp = root_ / "cmp";
-  fs::create_directories(cmp);
-  for (const std::string bad : {"../elsewhere", "/etc", "a\nb", "..", ""}) {
-    write_text(cmp / "compare.json", json{{"controllers", json::array({json{{"directory", bad}}})}}.dump());
-    const CliResult r = run({"figures", cmp.string()});
-    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;  // bad input, before any script starts
-    EXPECT_NE(r.err.find("controllers.directory: must be a folder name"), std::string::npos) << bad << ": " << r.err;
-  }
-}
-
 TEST_F(CliTest, ACommandRefusesAFolderHoldingAnotherCommandsResults) {
   const std::string sw = tiny_sweep(root_, 2, 1);
   const fs::path mc = root_ / "mc";
@@ -212,7 +201,8 @@ TEST_F(CliTest, NumericOptionsGiveOneMessageFormNamingTheOption) {
   bad({"tune", tune, "--out", mc, "--threads", "5000"}, "--threads: must be an integer in [0, 1024]");
   bad({"tune", tune, "--out", mc, "--seed", "18446744073709551616"},
       "--seed: must be an integer in [0, 18446744073709551615]");
-  bad({"compare", tune, "--out", mc, "--budget", "0"}, "--budget: must be an integer in [1, ");
+  bad({"benchmark", test::source_path("suites/straight.json"), "--out", mc, "--budget", "0"},
+      "--budget: must be an integer in [1, ");
   bad({"reproduce", "--out", mc, "--t-final", "-2"}, "--t-final: must be a finite number > 0 (got \"-2\")");
   bad({"reproduce", "--out", mc, "--t-final", "inf"}, "--t-final: must be a finite number > 0");
   // An empty value is a bad value, not an absent option.

@@ -1,4 +1,4 @@
-// The held-out set of `tune` and `compare` may not repeat the training draws:
+// The held-out set of `tune` may not repeat the training draws:
 // the same sweep written as another path (./ and ../), as an inline copy or as
 // a copied file, with the same seed, is refused with exit 2 naming test.seed,
 // and so is a set of scenarios equal to a training one; a different test seed
@@ -11,7 +11,6 @@
 
 #include "analysis/metric_schema.hpp"
 #include "core/json_file.hpp"
-#include "experiments/compare/compare.hpp"
 #include "experiments/tune/tune.hpp"
 #include "temp_dir_test.hpp"
 #include "test_util.hpp"
@@ -124,24 +123,6 @@ TEST_F(HeldOutTest, TuneRefusesTestSetsThatDifferFromTrainingOnlyInWhatCannotCha
     j["test"]["seed"] = 4;  // other run seeds: other runs
     EXPECT_EQ(message_of([&] { tune_from_json(j, src); }), "") << var.dump();
   }
-}
-
-TEST_F(HeldOutTest, CompareRefusesTheCopiedTrainingSweepAsHeldOutAndExits2) {
-  json j = {{"base", test::source_path("scenarios/paper_straight.json")},
-            {"set", {{"simulation.t_final", 4}}},
-            {"controllers",
-             {{{"type", "smc"}, {"parameters", {{{"key", "controller.k1s"}, {"low", 1e3}, {"high", 1e7}, {"scale", "log"}}}}}}},
-            {"objective", {{"terms", {{{"metric", metric_name(Metric::itae)}, {"weight", 1.0}}}}}},
-            {"train", {{"sweep", test::source_path("sweeps/paper_straight_mc.json")}, {"seed", 5}, {"draws", 2}}},
-            {"test", {{"sweep", (root_ / "sweeps/copy.json").string()}, {"seed", 5}, {"draws", 2}}}};
-  const fs::path f = root_ / "compare.json";
-  std::ofstream(f) << j.dump(2);
-  const auto r = run_cli({"compare", f.string(), "--out", (root_ / "out").string()});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("test.seed: "), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(root_ / "out"));
-  j["test"]["seed"] = 6;
-  EXPECT_EQ(message_of([&] { compare_from_json(j, root_.string(), std::nullopt, std::nullopt); }), "");
 }
 
 }  // namespace

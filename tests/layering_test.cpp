@@ -8,7 +8,7 @@
 //
 // experiments/ is split into rooms, layered the same way among themselves:
 //
-//   {sim, io, exec} < {run, sweep} < {montecarlo, tune, reproduce} < compare < benchmark
+//   {sim, io, exec} < {run, sweep} < {montecarlo, tune, reproduce} < benchmark
 //
 // sim is the simulation kernel (scenario, closed loop, run loop): it needs
 // nothing of experiments/ and nothing above the plug-in folders and analysis.
@@ -58,8 +58,7 @@ const std::map<std::string, int>& levels() {
       {"experiments/montecarlo", 42},
       {"experiments/tune", 42},
       {"experiments/reproduce", 42},
-      {"experiments/compare", 43},
-      {"experiments/benchmark", 44},
+      {"experiments/benchmark", 43},
       {"benchmarks", 50},
       {"cli", 60},
       {"python", 70},
@@ -176,7 +175,7 @@ TEST(LayeringRule, MpiCountsAsExec) {
 
 TEST(LayeringRule, RoomsOfExperimentsFormAChain) {
   // Down the chain is allowed.
-  EXPECT_TRUE(check_includes("experiments/compare/compare.cpp",
+  EXPECT_TRUE(check_includes("experiments/benchmark/benchmark.cpp",
                              {"experiments/tune/tune.hpp", "experiments/montecarlo/journal.hpp",
                               "experiments/reproduce/reproduce.hpp", "experiments/sweep/sweep.hpp",
                               "experiments/run/run.hpp", "experiments/sim/scenario.hpp", "experiments/io/progress.hpp",
@@ -191,7 +190,7 @@ TEST(LayeringRule, RoomsOfExperimentsFormAChain) {
   // Up the chain, or across one level, is not.
   EXPECT_EQ(check_includes("experiments/sweep/sweep.cpp", {"experiments/run/run.hpp"}).size(), 1u);
   EXPECT_EQ(check_includes("experiments/tune/tune.cpp", {"experiments/montecarlo/montecarlo.hpp"}).size(), 1u);
-  EXPECT_EQ(check_includes("experiments/tune/tune.cpp", {"experiments/compare/compare.hpp"}).size(), 1u);
+  EXPECT_EQ(check_includes("experiments/tune/tune.cpp", {"experiments/benchmark/benchmark.hpp"}).size(), 1u);
   EXPECT_EQ(check_includes("experiments/io/figures.cpp", {"experiments/sim/scenario.hpp"}).size(), 1u);
   // Every file lives in a room.
   EXPECT_EQ(folder_of("experiments/loose.cpp"), "experiments");

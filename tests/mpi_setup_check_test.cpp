@@ -42,15 +42,6 @@ class MpiSetupTest : public test::TempDirTest {
                     {"train", {{"sweep", "sweep.json"}, {"seed", 1}, {"draws", 2}}},
                     {"optimizer", {{"budget", 6}, {"seed", 3}}}};
     for (const char* d : {"a", "b"}) std::ofstream(root_ / d / "tune.json") << t.dump(2);
-    const json c = {{"base", test::source_path("scenarios/paper_straight.json")},
-                    {"set", {{"simulation.t_final", 3}}},
-                    {"controllers",
-                     {{{"type", "smc"}, {"parameters", {{{"key", "controller.k1s"}, {"low", 1e3}, {"high", 1e7}, {"scale", "log"}}}}}}},
-                    {"objective", {{"terms", {{{"metric", metric_name(Metric::itae)}, {"weight", 1.0}}}}}},
-                    {"train", {{"sweep", "sweep.json"}, {"seed", 1}, {"draws", 2}}},
-                    {"test", {{"sweep", "sweep.json"}, {"seed", 2}, {"draws", 2}}},
-                    {"claims", {{"enabled", false}}}};
-    for (const char* d : {"a", "b"}) std::ofstream(root_ / d / "compare.json") << c.dump(2);
   }
   void write_sweep(const fs::path& p, double model_error) const {
     json s = load_json_file(test::source_path("sweeps/paper_straight_mc.json"));
@@ -109,7 +100,7 @@ TEST_F(MpiSetupTest, MonteCarloRanksWithAnotherSeedOrSweepContentOrABadOptionAre
   EXPECT_TRUE(fs::exists(root_ / "out/summary.json"));
 }
 
-TEST_F(MpiSetupTest, TuneAndCompareRanksWithAnotherSetBudgetOrReferencedSweepAreRefused) {
+TEST_F(MpiSetupTest, TuneRanksWithAnotherSetBudgetOrReferencedSweepAreRefused) {
   const std::vector<std::string> tn = {"tune", "tune.json", "--out", out(), "--threads", "1", "--no-figures"};
   auto with = [&](std::vector<std::string> more) {
     std::vector<std::string> v = tn;
@@ -124,13 +115,6 @@ TEST_F(MpiSetupTest, TuneAndCompareRanksWithAnotherSetBudgetOrReferencedSweepAre
   expect_refused(with({"--budget", "4"}), with({"--budget", "5"}), {"rank 1 differs from rank 0 in --budget"});
   expect_refused(tn, with({"--seed", "7"}), {"rank 1 differs from rank 0 in --seed", "(not given)"});
   expect_refused(tn, {"tune", "missing.json", "--out", out()}, {"rank 1 could not start (exit 2)", "missing.json"});
-  const std::vector<std::string> cmp = {"compare", "compare.json", "--out", out(), "--threads", "1", "--no-figures"};
-  auto cwith = [&](std::vector<std::string> more) {
-    std::vector<std::string> v = cmp;
-    v.insert(v.end(), more.begin(), more.end());
-    return v;
-  };
-  expect_refused(cwith({"--budget", "4"}), cwith({"--budget", "5"}), {"rank 1 differs from rank 0 in --budget"});
   // --stop-after on every rank: exit 4 once rank 0 wrote everything (a worker's early 4 no longer aborts it).
   EXPECT_EQ(mpmd(with({"--stop-after", "3"}), with({"--stop-after", "3"})), 4) << err_;
   for (const char* f : {"summary.json", "report.md", "best.json", "history.csv"})

@@ -1,5 +1,5 @@
 // The one progress reporter (experiments/io/progress.hpp) of simulate,
-// reproduce, montecarlo, tune and compare: the ETA, the status-line form when
+// reproduce, montecarlo, tune and benchmark: the ETA, the status-line form when
 // stderr is not a terminal, and the note tune adds (its best objective).
 #include <gtest/gtest.h>
 
@@ -72,7 +72,7 @@ TEST(Progress, TheNoteFollowsTheCountsInBothForms) {
 // exit 2 naming the flag.
 class ProgressCliTest : public test::TempDirTest {};
 
-TEST_F(ProgressCliTest, TuneAndCompareTakeTheSameProgressFlagAsTheOtherCommands) {
+TEST_F(ProgressCliTest, TuneAndBenchmarkTakeTheSameProgressFlagAsTheOtherCommands) {
   const json tune = {{"base", test::source_path("scenarios/paper_straight.json")},
                      {"set", {{"simulation.t_final", 1}}},
                      {"parameters", {{{"key", "controller.lambda1"}, {"low", 1e2}, {"high", 1e8}, {"scale", "log"}}}},
@@ -87,7 +87,7 @@ TEST_F(ProgressCliTest, TuneAndCompareTakeTheSameProgressFlagAsTheOtherCommands)
   const test::CliResult n = run_cli({"tune", tf, "--out", (root_ / "n").string(), "--no-figures", "--progress", "never"});
   ASSERT_EQ(n.exit_code, 0) << n.err;
   EXPECT_EQ(n.err, "");
-  for (const char* cmd : {"simulate", "reproduce", "montecarlo", "tune", "compare"}) {
+  for (const char* cmd : {"simulate", "reproduce", "montecarlo", "tune", "benchmark"}) {
     std::vector<std::string> args = {cmd, tf, "--out", (root_ / "bad").string(), "--progress", "sometimes"};
     if (std::string(cmd) == "reproduce") args.erase(args.begin() + 1);  // no input file
     const test::CliResult bad = run_cli(args);

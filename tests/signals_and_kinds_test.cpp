@@ -1,9 +1,9 @@
 // One interrupt mechanism and one exit code for every command (core/interrupt.hpp):
 // SIGINT -> 130, SIGTERM -> 143, temporaries and the lock removed, also during
-// tune's held-out draws and during a compare controller's test phase; result
-// kinds recognise unfinished folders (a tune is refused in an unfinished
-// montecarlo folder); `figures D` while a montecarlo writes D is busy (exit 5);
-// a FIFO as a tune, sweep or scenario file, or as a tune's base, is refused
+// tune's held-out draws; result kinds recognise unfinished folders (a tune is
+// refused in an unfinished montecarlo folder) and name a folder of the retired
+// `usvbench compare` as such; `figures D` while a montecarlo writes D is busy (exit 5);
+// a FIFO as a tune, sweep, suite or scenario file, or as a tune's base, is refused
 // with exit 2 naming it instead of blocking.
 #include <gtest/gtest.h>
 
@@ -54,34 +54,6 @@ TEST_F(CliTest, SignalsDuringTunesHeldOutDrawsExit130And143WithNothingLeft) {
   }
 }
 
-TEST_F(CliTest, SigintDuringACompareControllersTestPhaseStopsTheCompareWith130) {
-  const std::string sweep = test::source_path("sweeps/paper_straight_mc.json");
-  json c = {{"base", test::source_path("scenarios/paper_straight.json")},
-            {"set", {{"simulation.t_final", 3}}},
-            {"controllers",
-             {{{"type", "binn_ntsm"},
-               {"parameters", {{{"key", "controller.lambda1"}, {"low", 1e2}, {"high", 1e8}, {"scale", "log"}}}}},
-              {{"type", "smc"},
-               {"parameters", {{{"key", "controller.k1s"}, {"low", 1e3}, {"high", 1e7}, {"scale", "log"}}}}}}},
-            {"objective", {{"terms", {{{"metric", "itae"}, {"weight", 1.0}}}}}},
-            {"train", {{"sweep", sweep}, {"seed", 1}, {"draws", 1}}},
-            {"test", {{"sweep", sweep}, {"seed", 11}, {"draws", 400}}},
-            {"optimizer", {{"budget", 3}, {"seed", 1}}}};
-  const fs::path f = root_ / "compare.json", out = root_ / "cmp";
-  write_text(f, c.dump());
-  const pid_t p = spawn_usvbench({"compare", f.string(), "--out", out.string(), "--no-figures", "--threads", "1"},
-                                 root_ / "cmp.out", root_ / "cmp.err");
-  ASSERT_GT(p, 0);
-  ASSERT_TRUE(wait_until([&] { return lines_in(out / "binn_ntsm" / "tune.journal.csv") == 6; }, 120));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ::kill(p, SIGINT);
-  EXPECT_EQ(wait_for(p, 60), 130) << read_text(root_ / "cmp.err");
-  EXPECT_FALSE(fs::exists(out / "smc" / "tune.journal.csv"));  // the next tune did not start
-  EXPECT_FALSE(fs::exists(out / "heldout_sweep.json"));
-  EXPECT_FALSE(has_temporary(out));
-  EXPECT_FALSE(fs::exists(out / ".usvbench.lock"));
-}
-
 TEST(ResultKind, EachCommandsFolderIsRecognisedByItsFiles) {
   const fs::path root = fs::temp_directory_path() / ("usvbench_kind_" + std::to_string(::getpid()));
   fs::remove_all(root);
@@ -98,7 +70,11 @@ TEST(ResultKind, EachCommandsFolderIsRecognisedByItsFiles) {
   };
   EXPECT_EQ(detect_result_kind(folder("rep", {"claims.json", "runs/", "summary.json"})), ResultKind::reproduction);
   EXPECT_EQ(detect_result_kind(folder("mc", {"sweep.json", "runs.csv", "shard.json"})), ResultKind::montecarlo);
-  EXPECT_EQ(detect_result_kind(folder("cmp", {"compare.json", "heldout/"})), ResultKind::compare);
+  EXPECT_EQ(detect_result_kind(folder("benchmark", {"design.json", "per_draw.csv"})), ResultKind::benchmark);
+  // A folder of the retired `usvbench compare` is named as such, not as unknown.
+  const std::string cmp = folder("cmp", {"compare.json", "heldout/"});
+  EXPECT_NE(test::error_of([&] { detect_result_kind(cmp); }).find("`usvbench compare`, which is retired"),
+            std::string::npos);
   EXPECT_EQ(detect_result_kind(folder("tune", {"history.csv", "best.json", "summary.json"})), ResultKind::tune);
   // A tune whose final outputs had begun (no summary.json yet) has not finished.
   EXPECT_THROW(detect_result_kind(folder("tune_begun", {"tune.journal.csv", "history.csv", "best.json"})), InputError);
@@ -115,13 +91,12 @@ TEST(ResultKind, EachCommandsFolderIsRecognisedByItsFiles) {
   };
   EXPECT_EQ(kind(mc), "montecarlo unfinished");
   EXPECT_EQ(kind(folder("tune_unfinished", {"tune.journal.csv"})), "tune unfinished");
-  EXPECT_EQ(kind(folder("cmp_unfinished", {"binn_ntsm/", "binn_ntsm/tune.journal.csv"})), "compare unfinished");
-  EXPECT_EQ(kind(folder("cmp_heldout", {"heldout_sweep.json", "heldout/"})), "compare unfinished");
+  EXPECT_EQ(kind(folder("benchmark_unfinished", {"design.json", "rows/"})), "benchmark unfinished");
   EXPECT_EQ(kind(folder("rep_unfinished", {"runs/"})), "reproduce unfinished");
   EXPECT_EQ(kind(folder("rep", {})), "reproduce");
   EXPECT_EQ(kind(folder("empty", {})), "none");
   EXPECT_NO_THROW(refuse_other_results(mc, ResultKind::montecarlo));
-  for (ResultKind other : {ResultKind::tune, ResultKind::compare, ResultKind::simulate, ResultKind::reproduction})
+  for (ResultKind other : {ResultKind::tune, ResultKind::benchmark, ResultKind::simulate, ResultKind::reproduction})
     EXPECT_NE(test::error_of([&] { refuse_other_results(mc, other); }).find("unfinished results of `usvbench montecarlo`"),
               std::string::npos);
   fs::remove_all(root);
@@ -178,7 +153,7 @@ TEST_F(CliTest, AFifoAsAnInputFileIsRefusedWithExit2NamingIt) {
       {"tune", base_tune.string(), "--out", (root_ / "tb").string()},
       {"montecarlo", fifo.string(), "--out", (root_ / "m").string()},
       {"simulate", fifo.string(), "--out", (root_ / "s").string()},
-      {"compare", fifo.string(), "--out", (root_ / "c").string()}};
+      {"benchmark", fifo.string(), "--out", (root_ / "c").string()}};
   for (std::size_t i = 0; i < cases.size(); ++i) {
     SCOPED_TRACE(cases[i][0] + " " + cases[i][1]);
     const std::string n = std::to_string(i);

@@ -1,6 +1,6 @@
 // The run engine: runs n independent tasks (indices 0..n-1) on OpenMP threads
 // and collects their results. Shared by `montecarlo` (and meant for `tune`,
-// `compare` and a later MPI engine, which only need another scheduler with the
+// `benchmark` and a later MPI engine, which only need another scheduler with the
 // same contract):
 //   * scheduling: OpenMP `schedule(dynamic, 1)`: a free thread takes the next
 //     index, so long and short runs balance;

@@ -8,7 +8,6 @@
 
 #include "core/data_dir.hpp"
 #include "core/interrupt.hpp"
-#include "core/json_file.hpp"
 #include "core/params.hpp"
 #include "core/process.hpp"
 #include "analysis/report.hpp"
@@ -26,30 +25,11 @@ const char* script_of(ResultKind k) {
     case ResultKind::reproduction: return "plot_reproduction.py";
     case ResultKind::montecarlo: return "plot_montecarlo.py";
     case ResultKind::tune: return "plot_tune.py";
-    case ResultKind::compare: return "plot_compare.py";
     case ResultKind::bench: return "plot_timing.py";
     case ResultKind::benchmark: return "plot_benchmark.py";
     case ResultKind::simulate: break;
   }
   return "";
-}
-
-// compare's script takes the controllers' folder names after DIR; each must be a
-// safe folder name (the rule of configuration names), so that no entry of
-// compare.json reaches outside DIR or reads as an option.
-std::vector<std::string> compare_names(const std::string& dir) {
-  std::vector<std::string> names;
-  const json j = load_json_file(dir + "/compare.json");
-  const json* cs = json_at(j, "controllers");
-  if (!cs || !cs->is_array()) throw InputError(dir + "/compare.json: controllers: must be an array");
-  for (const auto& c : *cs) {
-    const json* d = c.is_object() ? json_at(c, "directory") : nullptr;
-    if (!d || !d->is_string() || !safe_path_name(d->get<std::string>()))
-      throw InputError(dir + "/compare.json: controllers.directory: must be a folder name of 1 to 64 characters "
-                       "from A-Z a-z 0-9 _ . - (got " + (d ? printable(d->dump()) : std::string("nothing")) + ")");
-    names.push_back(d->get<std::string>());
-  }
-  return names;
 }
 
 // The reason a script failed, from its exit status and the last line it wrote to stderr.
@@ -102,8 +82,6 @@ FigureDraw draw_one(ResultKind kind, const std::string& dir, bool hint) {
   try {
     // Inside the try: a missing data folder is a figure failure, after complete results.
     argv = {USVBENCH_PYTHON, data_path(std::string("analysis/") + script_of(kind)), dir};
-    if (kind == ResultKind::compare)
-      for (auto& n : compare_names(dir)) argv.push_back(std::move(n));
     std::error_code lec;
     if (fs::is_symlink(fs::path(dir) / "figures", lec))
       throw std::runtime_error((fs::path(dir) / "figures").string() + " is a symbolic link; figures are not drawn through it");
@@ -149,24 +127,9 @@ FigureDraw redraw_figures(const std::string& dir) {
   const ResultKind kind = detect_result_kind(dir);
   if (kind == ResultKind::simulate)
     throw InputError("figures: " + dir + " holds one simulate run, which has no figures (plot trajectory.csv yourself)");
-  FigureDraw all;
-  // compare: its tunes and held-out sweep have figures of their own.
-  std::vector<std::pair<ResultKind, std::string>> jobs = {{kind, dir}};
-  if (kind == ResultKind::compare) {
-    for (const auto& n : compare_names(dir)) jobs.push_back({ResultKind::tune, dir + "/" + n});
-    jobs.push_back({ResultKind::montecarlo, dir + "/heldout"});
-  }
-  for (const auto& [k, d] : jobs) {
-    std::error_code ec;
-    if (d != dir && !fs::is_directory(d, ec)) continue;
-    FigureDraw f = draw_one(k, d, false);
-    if (f.ok()) update_report(d, f.files);
-    if (d == dir) all.files = f.files;
-    if (!f.ok() && all.ok()) all.failure = f.failure;
-    all.interrupted = all.interrupted || f.interrupted;
-    if (f.interrupted) break;
-  }
-  return all;
+  FigureDraw f = draw_one(kind, dir, false);
+  if (f.ok()) update_report(dir, f.files);
+  return f;
 }
 
 }  // namespace usv

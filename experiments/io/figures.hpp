@@ -1,5 +1,5 @@
 // The figures of a result folder, drawn by the matplotlib scripts of analysis/
-// (plot_reproduction.py, plot_montecarlo.py, plot_tune.py, plot_compare.py,
+// (plot_reproduction.py, plot_montecarlo.py, plot_tune.py,
 // plot_timing.py, plot_benchmark.py) with /usr/bin/python3, started with an argument vector (no
 // shell, core/process.hpp).
 //
@@ -31,9 +31,8 @@ struct FigureDraw {
 // warning with the redraw command has gone to stderr.
 FigureDraw draw_figures(ResultKind kind, const std::string& dir);
 
-// `usvbench figures DIR`: the kind detected from the files; for compare also the
-// figures of each tuned controller's folder and of heldout/. A report that says
-// its figures were not drawn gets the images instead. The failure (if any) is the first one.
+// `usvbench figures DIR`: the kind detected from the files. A report that says
+// its figures were not drawn gets the images instead.
 FigureDraw redraw_figures(const std::string& dir);
 
 // "usvbench figures DIR", DIR quoted for a shell when it needs it.

@@ -1,6 +1,6 @@
 // One writer per output folder: an advisory lock, flock(2) on DIR/.usvbench.lock,
 // held for the whole command (simulate, reproduce, montecarlo, merge, tune,
-// compare, bench, figures). A command that writes results names their kind, and
+// benchmark, bench, figures). A command that writes results names their kind, and
 // the lock then also refuses a folder holding another command's results
 // (refuse_other_results, experiments/io/result_kind.hpp). The lock file holds the
 // holder's PID; a second writer gets OutputFolderBusy naming the folder and that

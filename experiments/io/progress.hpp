@@ -1,5 +1,5 @@
 // The one progress reporter of the long commands (simulate, reproduce,
-// montecarlo, tune, compare), chosen by the same
+// montecarlo, tune, benchmark), chosen by the same
 // --progress auto|always|never on each of them:
 //   auto    a bar redrawn in place when stderr is a terminal (and CI is unset);
 //           otherwise (pipes, log files, batch jobs) one status line every

@@ -21,7 +21,6 @@ const char* result_kind_name(ResultKind k) {
     case ResultKind::reproduction: return "reproduce";
     case ResultKind::montecarlo: return "montecarlo";
     case ResultKind::tune: return "tune";
-    case ResultKind::compare: return "compare";
     case ResultKind::bench: return "bench";
     case ResultKind::benchmark: return "benchmark";
   }
@@ -33,7 +32,6 @@ std::optional<ResultKind> result_kind_of(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) return std::nullopt;
   if (has(dir, "claims.json") && has(dir, "runs")) return ResultKind::reproduction;
   if (has(dir, "sweep.json") && has(dir, "runs.csv")) return ResultKind::montecarlo;
-  if (has(dir, "compare.json")) return ResultKind::compare;
   if (has(dir, "design.json") && has(dir, "per_draw.csv")) return ResultKind::benchmark;
   if (has(dir, "history.csv") && has(dir, "best.json") && has(dir, "summary.json")) return ResultKind::tune;
   if (has(dir, "bench.json") && has(dir, "timing.csv")) return ResultKind::bench;
@@ -47,11 +45,7 @@ std::optional<ClaimedKind> claimed_result_kind(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) return std::nullopt;
   if (has(dir, "runs.journal.csv")) return ClaimedKind{ResultKind::montecarlo, false};
   if (has(dir, "tune.journal.csv")) return ClaimedKind{ResultKind::tune, false};
-  if (has(dir, "heldout_sweep.json")) return ClaimedKind{ResultKind::compare, false};
   if (has(dir, "design.json")) return ClaimedKind{ResultKind::benchmark, false};
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->is_directory(ec) && fs::exists(it->path() / "tune.journal.csv", ec))
-      return ClaimedKind{ResultKind::compare, false};
   if (has(dir, "runs")) return ClaimedKind{ResultKind::reproduction, false};
   return std::nullopt;
 }
@@ -63,9 +57,13 @@ ResultKind detect_result_kind(const std::string& dir) {
   if (const auto c = claimed_result_kind(dir))
     throw InputError("figures: " + dir + " holds the unfinished results of `usvbench " + result_kind_name(c->kind) +
                      "` (stopped or failed before its last output); finish it with --resume first");
+  if (has(dir, "compare.json"))
+    throw InputError("figures: " + dir +
+                     " holds the results of `usvbench compare`, which is retired: its figures were drawn when it ran; "
+                     "`usvbench benchmark` replaces it (docs/benchmark.md, \"One-task suites\")");
   throw InputError("figures: " + dir +
-                   " holds no finished results of reproduce, montecarlo, merge, tune, compare, bench or benchmark "
-                   "(none of claims.json, runs.csv, compare.json, history.csv, timing.csv, per_draw.csv)");
+                   " holds no finished results of reproduce, montecarlo, merge, tune, bench or benchmark "
+                   "(none of claims.json, runs.csv, history.csv, timing.csv, per_draw.csv)");
 }
 
 void refuse_other_results(const std::string& dir, ResultKind mine) {

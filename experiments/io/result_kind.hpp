@@ -9,12 +9,12 @@
 
 namespace usv {
 
-enum class ResultKind { simulate, reproduction, montecarlo, tune, compare, bench, benchmark };
-// "simulate", "reproduce", "montecarlo", "tune", "compare", "bench", "benchmark"
+enum class ResultKind { simulate, reproduction, montecarlo, tune, bench, benchmark };
+// "simulate", "reproduce", "montecarlo", "tune", "bench", "benchmark"
 const char* result_kind_name(ResultKind k);
 
 // reproduce: claims.json + runs/; montecarlo/merge: sweep.json + runs.csv;
-// compare: compare.json; tune: history.csv + best.json + summary.json (written
+// tune: history.csv + best.json + summary.json (written
 // last, so an interrupted tune is unfinished); bench: bench.json + timing.csv;
 // benchmark: design.json + per_draw.csv; simulate: metrics.json + scenario.json.
 // Nothing when none matches.
@@ -22,8 +22,8 @@ std::optional<ResultKind> result_kind_of(const std::string& dir);
 
 // The command whose results dir holds, finished or not: result_kind_of, else the
 // files an unfinished run leaves: montecarlo runs.journal.csv; tune
-// tune.journal.csv; compare heldout_sweep.json or a controller's tune folder
-// (DIR/<name>/tune.journal.csv); reproduce runs/ (without a sweep journal).
+// tune.journal.csv; benchmark design.json; reproduce runs/ (without a sweep
+// journal).
 struct ClaimedKind {
   ResultKind kind;
   bool finished;
@@ -31,7 +31,7 @@ struct ClaimedKind {
 std::optional<ClaimedKind> claimed_result_kind(const std::string& dir);
 
 // As result_kind_of, InputError naming the folder when none matches (or it is not a folder,
-// or it holds a command's unfinished results).
+// or it holds a command's unfinished results, or those of the retired `usvbench compare`).
 ResultKind detect_result_kind(const std::string& dir);
 
 // InputError (naming the folder and the other command) when dir holds the

@@ -1,5 +1,5 @@
 // Readers of the sections of a tune file, shared by experiments/tune/spec.cpp
-// and experiments/compare/spec.cpp. Every error is an InputError naming its key.
+// and the suite reader of experiments/benchmark/. Every error is an InputError naming its key.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // main() of usvbench-mpi: the usvbench command line (usv::cli::run, cli/entry.hpp)
 // inside an MPI job.
-//  * montecarlo, tune and compare spread their tasks over the ranks
+//  * montecarlo, tune and benchmark spread their tasks over the ranks
 //    (MpiDistributor); rank 0 alone writes files and prints. Before anything
 //    is written every rank checks that every rank has the same set-up
 //    (TaskDistributor::check_same_setup); a rank that left the command before
@@ -58,7 +58,7 @@ bool distributed_command(int argc, char** argv) {
     first += std::strcmp(argv[first], "--plugin") == 0 ? 2 : 1;
   if (first >= argc) return false;
   const std::string cmd = argv[first];
-  if (cmd != "montecarlo" && cmd != "tune" && cmd != "compare" && cmd != "benchmark") return false;
+  if (cmd != "montecarlo" && cmd != "tune" && cmd != "benchmark") return false;
   for (int i = first + 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--replay") == 0 || std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0)
       return false;
@@ -96,7 +96,7 @@ bool same_kind_on_every_rank(int rank, bool distributed, int argc, char** argv) 
   if (rank == 0)
     std::fprintf(stderr,
                  "usvbench-mpi: error: the ranks run different kinds of command: rank 0 `%s`%s, %s; montecarlo, "
-                 "tune and compare run on every rank, other commands, --help and --replay on rank 0 only: start "
+                 "tune and benchmark run on every rank, other commands, --help and --replay on rank 0 only: start "
                  "every rank with the same command\n",
                  all.data() + 1, all[0] == 'd' ? " (spread over the ranks)" : " (rank 0 only)", differ.c_str());
   return false;
