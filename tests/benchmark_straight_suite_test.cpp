@@ -61,9 +61,18 @@ TEST(StraightSuite, QuickProfilePassesTheDesignCheckAndOneDrawFewerThanNeededIsR
   const auto formula = [](long n) { return std::min(1.0, 6.0 * std::ldexp(2.0, -static_cast<int>(n))); };
   EXPECT_DOUBLE_EQ(check_design(quick, false), formula(quick.profile.heldout));
   EXPECT_LT(formula(quick.profile.heldout), quick.alpha);
+  // The sizes docs/benchmark.md ("One-task suites") states.
+  EXPECT_EQ(quick.profile.budget, 60);
+  EXPECT_EQ(quick.profile.tuning_seeds, 1);
+  EXPECT_EQ(quick.profile.train_draws, 4);
+  EXPECT_EQ(quick.profile.heldout, 10);
+  EXPECT_NEAR(formula(10), 0.0117, 5e-5);
   SuiteOverrides full;
   full.profile = "full";
-  EXPECT_LT(check_design(load_suite(kSuite, full), false), 1e-20);  // n = 128: the normal approximation
+  const Suite f = load_suite(kSuite, full);
+  EXPECT_EQ(f.profile.tuning_seeds, 3);
+  EXPECT_EQ(f.profile.heldout, 128);
+  EXPECT_LT(check_design(f, false), 1e-20);  // n = 128: the normal approximation
   // n = 8 is the least that can conclude (6 x 2/256 = 0.047), n = 7 cannot (0.094).
   EXPECT_LT(formula(8), 0.05);
   EXPECT_GE(formula(7), 0.05);
