@@ -6,7 +6,7 @@
 # GCC inlines differently (measured: binn_ntsm + neso 1311 instructions per
 # derivative against 1177, ntsm.exact 2300 against 1467).
 set(USV_UNITY_FOLDERS core analysis experiments/io experiments/exec experiments/run experiments/sweep
-    experiments/montecarlo experiments/tune experiments/reproduce experiments/compare
+    experiments/montecarlo experiments/tune experiments/reproduce
     experiments/benchmark cli benchmarks)
 foreach(dir ${USV_UNITY_FOLDERS})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)

@@ -108,7 +108,7 @@ void check_draw_count(const Suite& s, std::size_t tasks) {
 json controller_scenario(const Suite& s, std::size_t c, std::size_t t, const json& draw_scenario,
                          const std::vector<double>* gains) {
   json spec = draw_scenario;
-  spec["controller"] = controller_section(s.controllers[c].section, draw_scenario);
+  spec["controller"] = task_controller_section(s.controllers[c].type, s.controllers[c].fixed, draw_scenario);
   if (gains) spec = candidate_scenario(s.controllers[c].tune[t], spec, *gains);
   return spec;
 }
@@ -228,9 +228,8 @@ Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOve
     }
     cr.finish();
     check_fixed_not_tuned(c.fixed, *params, path);
-    c.section = CompareController{c.name, c.type, c.fixed, json(), TuneSpec{}};
     for (const auto& t : s.tasks) {
-      json tj = {{"base", t.scenario}, {"controller", controller_section(c.section, t.scenario)},
+      json tj = {{"base", t.scenario}, {"controller", task_controller_section(c.type, c.fixed, t.scenario)},
                  {"parameters", *params}, {"objective", *objective}, {"optimizer", optimizer}};
       try {
         c.tune.push_back(tune_from_json(tj, base_dir));
