@@ -99,8 +99,10 @@ RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
   r[M::iae] = I[kIae];
   r[M::ise] = I[kIse];
   r[M::itae] = I[kItae];
-  r[M::iae_ue] = I[kIaeUe];
-  r[M::iae_ve] = I[kIaeVe];
+  if (velocity_errors_) {
+    r[M::iae_ue] = I[kIaeUe];
+    r[M::iae_ve] = I[kIaeVe];
+  }
   r[M::final_ep] = final_ep_;
   r[M::effort_tau_u] = I[kEffortU];
   r[M::effort_tau_r] = I[kEffortR];
@@ -126,7 +128,7 @@ RunMetrics MetricsAccumulator::result(const RunStatus& st) const {
   }
   // Null when the run ended (diverged) before the steady window began.
   if (steady_duration_ > 0) r[M::rms_ep_steady] = std::sqrt(ise_steady_ / steady_duration_);
-  if (vel_settled_) r[M::settling_time_velocity] = vel_settle_time_;
+  if (vel_settled_ && velocity_errors_) r[M::settling_time_velocity] = vel_settle_time_;
   if (settled_candidate_valid_) {
     r[M::settling_time] = settle_time_;
     r[M::peak_ep_after_settling] = peak_since_;

@@ -16,8 +16,12 @@ namespace usv {
 class MetricsAccumulator final : public SampleSink {
  public:
   // steady_start: where the window of rms_ep_steady begins ((1 - steady_fraction) t_final).
-  MetricsAccumulator(double settling_band, double steady_start, double velocity_band = 0.1)
-      : band_(settling_band), steady_start_(steady_start), vband2_(velocity_band * velocity_band) {}
+  // velocity_errors: the controller reports ue and ve (its "ue", "ve" channels);
+  // without them iae_ue, iae_ve and settling_time_velocity are null.
+  MetricsAccumulator(double settling_band, double steady_start, double velocity_band = 0.1,
+                     bool velocity_errors = true)
+      : band_(settling_band), steady_start_(steady_start), vband2_(velocity_band * velocity_band),
+        velocity_errors_(velocity_errors) {}
   void on_step(const StepInfo& s) override;
   // The metrics so far; the step counts, divergence and wall time come from `st`.
   RunMetrics result(const RunStatus& st) const;
@@ -53,6 +57,7 @@ class MetricsAccumulator final : public SampleSink {
   double peak_tau_u_ = 0, peak_tau_r_ = 0, chattering_u_ = 0, chattering_r_ = 0;
   double ise_steady_ = 0, steady_duration_ = 0;
   bool vel_settled_ = false;
+  bool velocity_errors_;
   double vel_settle_time_ = 0;
   bool settled_candidate_valid_ = false;
   double settle_time_ = 0, peak_since_ = 0;

@@ -31,7 +31,9 @@
 namespace usv {
 
 // Raised on any change of the classes a plug-in implements or of PluginRegistrar.
-constexpr int kPluginApiVersion = 1;
+// Version 2: Controller declares its named diagnostic channels
+// (diagnostic_channels(), ControlDiagnostics as an array of channel values).
+constexpr int kPluginApiVersion = 2;
 
 // What a plug-in's registration function receives. The loader keeps what is
 // added and registers it only when the function returns 0 and every name is

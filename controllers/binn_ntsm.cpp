@@ -47,7 +47,7 @@ BinnNtsm::BinnNtsm(const BinnNtsmParams& p, const ControllerContext& ctx, std::s
                                                    : p_.q2 / (p_.beta2 * p_.p2);  // docs/mathematics.md section 5
 }
 
-std::vector<std::string> BinnNtsm::extra_diagnostic_names() const {
+std::vector<std::string> BinnNtsm::own_channels() const {
   if (mode_ == DerivativeMode::filtered) return {"Fu", "Fv", "b"};
   return {"Xu", "Xv", "b"};
 }
@@ -125,9 +125,9 @@ Vec3 BinnNtsm::law(const VesselState& x, const RefPoint& ref, const DisturbanceE
   xc_dot[2] = Xv_dot;
   if constexpr (WithDiagnostics) {
     fill_diagnostics(*diag, w, ue, ve, s1, s2, y.guarded);
-    diag->extra[0] = X1;
-    diag->extra[1] = X2;
-    diag->extra[2] = y.b_raw;
+    (*diag)[kVirtualLawChannels] = X1;
+    (*diag)[kVirtualLawChannels + 1] = X2;
+    (*diag)[kVirtualLawChannels + 2] = y.b_raw;
   }
   return {tau_u, 0.0, tau_r};
 }

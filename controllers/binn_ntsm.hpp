@@ -55,9 +55,11 @@ class BinnNtsm final : public VirtualLawController<BinnNtsmParams> {
   Vec3 compute_stage(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                      const double* xc, double* xc_dot) const override;
   json to_json() const override;
-  // Xu, Xv (BINN activities; Fu, Fv in filtered mode) and b before its guard.
-  std::vector<std::string> extra_diagnostic_names() const override;
   DerivativeMode mode() const { return mode_; }
+
+ protected:
+  // Xu, Xv (BINN activities; Fu, Fv in filtered mode) and b before its guard.
+  std::vector<std::string> own_channels() const override;
 
  private:
   // The control law (eq. 27-43), writing the diagnostics when WithDiagnostics.

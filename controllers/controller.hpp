@@ -33,7 +33,8 @@ class Controller {
   virtual ~Controller() = default;
   virtual int state_size() const = 0;
   virtual void init_state(const VesselState& x0, const RefPoint& ref0, double* xc) const = 0;
-  // Returns the commanded tau = [tau_u, 0, tau_r] and writes d(xc)/dt.
+  // Returns the commanded tau = [tau_u, 0, tau_r], writes d(xc)/dt and the
+  // values of diagnostic_channels() into diag[0..n-1].
   virtual Vec3 compute(double t, const VesselState& x, const RefPoint& ref,
                        const DisturbanceEstimate& d_hat, const double* xc, double* xc_dot,
                        ControlDiagnostics& diag) const = 0;
@@ -47,15 +48,18 @@ class Controller {
   }
   virtual json to_json() const = 0;  // resolved parameters, including "type"
 
-  // Named diagnostic channels: the controller's own internals it writes into
-  // ControlDiagnostics::extra[0..n-1] (at most ControlDiagnostics::kMaxExtra),
-  // in this order; recorded as trajectory columns.
-  virtual std::vector<std::string> extra_diagnostic_names() const { return {}; }
-  // The quantities the run loop checks at every node: a run whose quantity is
-  // not finite has diverged. Each name is "s1" or "s2" (ControlDiagnostics::s1,
-  // s2: the sliding surfaces of a controller on the virtual law) or one of
-  // extra_diagnostic_names(); build_scenario rejects any other. Empty: only the
-  // command and the state derivative are checked (always).
+  // The controller's named diagnostic channels, declared once: compute()
+  // writes channel i into diag[i] (at most ControlDiagnostics::kMaxChannels),
+  // every one of them, nothing else. Unique, non-empty names, none of them a
+  // harness column of trajectory.csv (core/trajectory_columns.hpp); each is
+  // one trajectory column. The run loop reads "ue" and "ve" (the velocity
+  // error metrics, null without them) and "b_guarded" (1 when the |b| >= b_min
+  // guard is active; b_guarded_steps counts 0 without it) when declared.
+  virtual std::vector<std::string> diagnostic_channels() const { return {}; }
+  // The channels the run loop checks at every node: a run whose quantity is
+  // not finite has diverged. Each is one of diagnostic_channels();
+  // build_scenario rejects any other. Empty: only the command and the state
+  // derivative are checked (always).
   virtual std::vector<std::string> divergence_quantities() const { return {}; }
 };
 

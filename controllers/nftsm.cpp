@@ -77,7 +77,7 @@ Vec3 Nftsm::compute(double, const VesselState& x, const RefPoint& ref, const Dis
   const double tau_r = -h * y.inv_b - p_.lambda2 * sat(s2, p_.sat_delta) - dh.tau_d_hat[2];
 
   fill_diagnostics(diag, w, ue, ve, s1, s2, y.guarded);
-  diag.extra[0] = y.b_raw;
+  diag[kVirtualLawChannels] = y.b_raw;
   return {tau_u, 0.0, tau_r};
 }
 

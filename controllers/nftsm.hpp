@@ -72,7 +72,9 @@ class Nftsm final : public VirtualLawController<NftsmParams> {
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
   json to_json() const override;
-  std::vector<std::string> extra_diagnostic_names() const override { return {"b"}; }  // before its guard
+
+ protected:
+  std::vector<std::string> own_channels() const override { return {"b"}; }  // before its guard
 
  private:
   // Fixed at construction: the fast exponent g/h, the surface exponent p/q, the

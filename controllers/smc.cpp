@@ -46,7 +46,7 @@ Vec3 Smc::compute(double, const VesselState& x, const RefPoint& ref, const Distu
   const double tau_r = -(h0 + m22 * m33 * p_.c2 * y.ve_dot) * y.inv_b - p_.k2s * switching(s2) - dh.tau_d_hat[2];
 
   fill_diagnostics(diag, w, ue, ve, s1, s2, y.guarded);
-  diag.extra[0] = y.b_raw;
+  diag[kVirtualLawChannels] = y.b_raw;
   return {tau_u, 0.0, tau_r};
 }
 

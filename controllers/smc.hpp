@@ -74,9 +74,11 @@ class Smc final : public VirtualLawController<SmcParams> {
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
   json to_json() const override;
-  std::vector<std::string> extra_diagnostic_names() const override { return {"b"}; }  // before its guard
   // sw(s): sign(s) or sat(s, sat_delta).
   double switching(double s) const;
+
+ protected:
+  std::vector<std::string> own_channels() const override { return {"b"}; }  // before its guard
 
  private:
   bool use_sat_;  // switching "sat"

@@ -104,16 +104,24 @@ inline VirtualLaw virtual_law(const VirtualLawGains& p, const VesselState& x, co
   return w;
 }
 
-// The diagnostics every controller on this virtual law reports.
+// The diagnostic channels every controller on this virtual law declares
+// first, in this order (VirtualLawController::diagnostic_channels): the
+// sliding surfaces, the velocity errors and the virtual law of eq. 10-11, and
+// the |b| >= b_min guard (1 when active). Its own channels follow them.
+enum VirtualLawChannel : int { kChS1, kChS2, kChUe, kChVe, kChAlphaU, kChAlphaV, kChBGuarded, kVirtualLawChannels };
+inline const char* const kVirtualLawChannelNames[kVirtualLawChannels] = {"s1",      "s2",      "ue",       "ve",
+                                                                         "alpha_u", "alpha_v", "b_guarded"};
+
+// Writes the virtual law's channels (VirtualLawChannel) into d.
 inline void fill_diagnostics(ControlDiagnostics& d, const VirtualLaw& w, double ue, double ve, double s1, double s2,
                              bool b_guarded) {
-  d.s1 = s1;
-  d.s2 = s2;
-  d.alpha_u = w.alpha_u;
-  d.alpha_v = w.alpha_v;
-  d.ue = ue;
-  d.ve = ve;
-  d.b_guarded = b_guarded;
+  d[kChS1] = s1;
+  d[kChS2] = s2;
+  d[kChAlphaU] = w.alpha_u;
+  d[kChAlphaV] = w.alpha_v;
+  d[kChUe] = ue;
+  d[kChVe] = ve;
+  d[kChBGuarded] = b_guarded ? 1.0 : 0.0;
 }
 
 // omega' (exact) by forward-mode AD of eq. 38, given u' and v' (which do not

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "controllers/controller.hpp"
@@ -39,11 +40,19 @@ class VirtualLawController : public Controller, public VirtualLawQueries {
  public:
   const VirtualLawGains& virtual_law_gains() const override { return law_; }
   std::vector<std::string> guidance_overrides() const override { return p_.guidance.keys(); }
+  // The virtual law's channels (VirtualLawChannel), then own_channels().
+  std::vector<std::string> diagnostic_channels() const override {
+    std::vector<std::string> c(kVirtualLawChannelNames, kVirtualLawChannelNames + kVirtualLawChannels);
+    for (auto& n : own_channels()) c.push_back(std::move(n));
+    return c;
+  }
   // The sliding surfaces diverge first when a gain makes the law overflow.
   std::vector<std::string> divergence_quantities() const override { return {"s1", "s2"}; }
   const Params& params() const { return p_; }
 
  protected:
+  // The controller's own channels, written from diag[kVirtualLawChannels] on.
+  virtual std::vector<std::string> own_channels() const { return {}; }
   VirtualLawController(const Params& p, const ControllerContext& ctx)
       : p_(p), model_(ctx.nominal), law_(p.guidance.applied_to(ctx.guidance)), yaw_k_(ctx.nominal) {}
 

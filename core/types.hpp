@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -86,20 +87,18 @@ struct DisturbanceEstimate {
   Vec3 tau_d_hat_dot = Vec3::Zero();
 };
 
-// Quantities a controller exposes for recording and metrics. The named fields
-// are those every controller on the shared virtual law has (s1, s2 are the
-// trajectory columns of docs/mathematics.md section 10). `extra` holds up to
-// kMaxExtra controller-specific internals, in the order of
-// Controller::extra_diagnostic_names(). The capacity is fixed (no std::vector)
-// because compute() fills a ControlDiagnostics in every RK stage and must not
-// allocate; 4 covers binn_ntsm's 3 (Xu, Xv, b) with one to spare.
+// The values of a controller's named diagnostic channels: value[i] is channel
+// i of Controller::diagnostic_channels(), the names it declares once. compute()
+// writes exactly those slots; the trajectory has one column per channel and
+// the run loop finds what it reads (the divergence quantities, ue, ve,
+// b_guarded) by name, resolved once per run. The capacity is fixed (no
+// std::vector, no map) because compute() fills it at every node and must not
+// allocate; 12 covers binn_ntsm's 10 (the virtual law's 7, Xu, Xv, b).
 struct ControlDiagnostics {
-  static constexpr int kMaxExtra = 4;
-  double s1 = 0, s2 = 0;
-  double alpha_u = 0, alpha_v = 0;
-  double ue = 0, ve = 0;
-  bool b_guarded = false;
-  std::array<double, kMaxExtra> extra{};
+  static constexpr int kMaxChannels = 12;
+  std::array<double, kMaxChannels> value{};
+  double& operator[](int i) { return value[static_cast<std::size_t>(i)]; }
+  double operator[](int i) const { return value[static_cast<std::size_t>(i)]; }
 };
 
 }  // namespace usv

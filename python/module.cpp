@@ -93,7 +93,8 @@ py::tuple simulate(const std::string& source, bool is_path, const std::vector<st
         throw InputError("controller/observer: closed-loop state exceeds " + std::to_string(kMaxStateSize));
       s.controller = std::move(c);
     }
-    ArrayRecorder rec(s.controller->extra_diagnostic_names());
+    channel_use(*s.controller);  // its channel declarations, checked as build_scenario checks them
+    ArrayRecorder rec(s.controller->diagnostic_channels());
     RunOutcome r;
     {
       py::gil_scoped_release nogil;

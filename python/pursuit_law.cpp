@@ -19,8 +19,7 @@ Vec3 PursuitLaw::compute(double, const VesselState& x, const RefPoint& ref, cons
   const double rd = g_.kpsi * e;
   const double tau_r = g_.m33 * g_.kr * (rd - r) - (g_.m11 - g_.m22) * u * v + g_.d33 * r - d_hat.tau_d_hat[2];
   xc_dot[0] = eu;
-  diag = ControlDiagnostics{};
-  diag.ue = eu;
+  diag[0] = eu;
   return Vec3(tau_u, 0.0, tau_r);
 }
 

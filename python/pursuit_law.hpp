@@ -8,7 +8,7 @@
 //   u_d = |w|, psi_d = atan2(w_y, w_x), e_psi = psi_d - psi wrapped to (-pi, pi]
 //   tau_u = m11 (ku (u_d - u) + ki z) - m22 v r + d11 u - tau_du^,   z' = u_d - u
 //   tau_r = m33 kr (kpsi e_psi - r) - (m11 - m22) u v + d33 r - tau_dr^
-// on the nominal model (feedback linearisation of eq. 2-3); diagnostic ue = u_d - u.
+// on the nominal model (feedback linearisation of eq. 2-3); diagnostic channel e_u = u_d - u.
 #pragma once
 
 #include "controllers/controller.hpp"
@@ -28,6 +28,7 @@ class PursuitLaw final : public Controller {
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
   json to_json() const override;
+  std::vector<std::string> diagnostic_channels() const override { return {"e_u"}; }
 
  private:
   PursuitGains g_;

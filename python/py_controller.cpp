@@ -23,21 +23,34 @@ void read_floats(const py::handle& seq, int n, double* out, const char* what) {
                           std::to_string(py::len(s)));
   for (int i = 0; i < n; ++i) out[i] = s[static_cast<std::size_t>(i)].cast<double>();
 }
-void read_diagnostics(const py::handle& h, ControlDiagnostics& diag) {
-  if (!py::isinstance<py::dict>(h)) throw py::type_error("controller.compute: the 4th value must be a dict of diagnostics");
-  for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(h)) {
-    const std::string key = py::str(k);
-    const double value = v.cast<double>();
-    if (key == "s1") diag.s1 = value;
-    else if (key == "s2") diag.s2 = value;
-    else if (key == "ue") diag.ue = value;
-    else if (key == "ve") diag.ve = value;
-    else if (key == "alpha_u") diag.alpha_u = value;
-    else if (key == "alpha_v") diag.alpha_v = value;
-    else
-      throw py::value_error("controller.compute: unknown diagnostic \"" + key +
-                            "\" (known: s1, s2, ue, ve, alpha_u, alpha_v)");
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s.empty() ? "none" : s;
+}
+// The 4th value of compute(): a dict {channel: value} or a sequence of values,
+// each declared channel exactly once, into diag[0..n-1].
+void read_diagnostics(const py::handle& h, const std::vector<std::string>& channels, ControlDiagnostics& diag) {
+  const int n = static_cast<int>(channels.size());
+  if (py::isinstance<py::dict>(h)) {
+    const py::dict d = py::reinterpret_borrow<py::dict>(h);
+    for (const auto& [k, v] : d) {
+      const std::string key = py::str(k);
+      int i = 0;
+      while (i < n && channels[static_cast<std::size_t>(i)] != key) ++i;
+      if (i == n)
+        throw py::value_error("controller.compute: unknown diagnostic \"" + key + "\" (declared in diagnostic_channels: " +
+                              joined(channels) + ")");
+      diag[i] = v.cast<double>();
+    }
+    if (static_cast<int>(py::len(d)) != n)
+      throw py::value_error("controller.compute: the diagnostics dict must give every declared channel (" +
+                            joined(channels) + "), got " + std::to_string(py::len(d)));
+    return;
   }
+  if (!py::isinstance<py::sequence>(h) || py::isinstance<py::str>(h))
+    throw py::type_error("controller.compute: the 4th value must be a dict or a sequence of diagnostics");
+  read_floats(h, n, diag.value.data(), "controller.compute: diagnostics (one per diagnostic_channels entry)");
 }
 }  // namespace
 
@@ -52,6 +65,13 @@ PyController::PyController(py::object obj, const VirtualLawParams& /*guidance: n
   if (n_ < 0 || n_ > kMaxStateSize)
     throw py::value_error("controller.state_size: must be in 0.." + std::to_string(kMaxStateSize) + " (got " +
                           std::to_string(n_) + ")");
+  if (py::hasattr(obj_, "diagnostic_channels")) {
+    py::object c = obj_.attr("diagnostic_channels");
+    if (PyCallable_Check(c.ptr())) c = c();
+    if (!py::isinstance<py::sequence>(c) || py::isinstance<py::str>(c))
+      throw py::type_error("controller.diagnostic_channels: must be a sequence of names");
+    for (const auto& name : c) channels_.push_back(py::str(name));
+  }
   if (py::hasattr(obj_, "init_state")) init_ = obj_.attr("init_state");
   else if (n_ > 0) throw py::type_error("controller: " + class_name_ + " has states but no method init_state");
 }
@@ -84,8 +104,12 @@ Vec3 PyController::compute(double t, const VesselState& x, const RefPoint& ref, 
   const py::sequence s = py::reinterpret_borrow<py::sequence>(r);
   const double tau_u = s[0].cast<double>(), tau_r = s[1].cast<double>();
   if (py::len(s) >= 3) read_floats(s[2], n_, xc_dot, "controller.compute: xc_dot");
-  diag = ControlDiagnostics{};
-  if (py::len(s) == 4) read_diagnostics(s[3], diag);
+  if (py::len(s) == 4) {
+    read_diagnostics(s[3], channels_, diag);
+  } else if (!channels_.empty()) {
+    throw py::value_error("controller.compute: declares diagnostic_channels (" + joined(channels_) +
+                          ") but returned no diagnostics");
+  }
   return Vec3(tau_u, 0.0, tau_r);
 }
 

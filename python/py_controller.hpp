@@ -5,10 +5,13 @@
 //   compute(t, x, ref, d_hat, xc)    -> (tau_u, tau_r[, xc_dot[, diagnostics]])
 // with x = (x, y, psi, u, v, r) the measured state, ref = (xd, yd, xd1, yd1,
 // xd2, yd2, xd3, yd3), d_hat = (tau_du, tau_dv, tau_dr) the observer's
-// estimate, xc and xc_dot tuples/sequences of state_size floats and diagnostics
-// a dict with any of s1, s2, ue, ve, alpha_u, alpha_v (the trajectory columns;
-// 0 when not given). Every call takes the GIL, so one run at a time uses it,
-// single-threaded; a Python exception unwinds the run and reaches the caller.
+// estimate, xc and xc_dot tuples/sequences of state_size floats. An optional
+//   diagnostic_channels              a sequence of names (attribute or method)
+// declares its diagnostic channels (Controller::diagnostic_channels, default
+// none); diagnostics is then a dict {name: value} with every one of them, or
+// a sequence of their values in that order. Every call takes the GIL, so one
+// run at a time uses it, single-threaded; a Python exception unwinds the run
+// and reaches the caller.
 #pragma once
 
 #include <pybind11/pybind11.h>
@@ -32,11 +35,13 @@ class PyController final : public Controller {
   Vec3 compute(double t, const VesselState& x, const RefPoint& ref, const DisturbanceEstimate& d_hat,
                const double* xc, double* xc_dot, ControlDiagnostics& diag) const override;
   json to_json() const override;  // {"type": "python", "class": the class's qualified name}
+  std::vector<std::string> diagnostic_channels() const override { return channels_; }
 
  private:
   pybind11::object obj_, compute_, init_;
   int n_ = 0;
   std::string class_name_;
+  std::vector<std::string> channels_;  // diagnostic_channels of the object
 };
 
 }  // namespace usv::python

@@ -38,7 +38,7 @@ SurfaceValues surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
   const Vec3 d = sc.disturbance->eval(t);
   const double u = vs.nu[0], v = vs.nu[1], r = vs.nu[2];
   const double v_dot = (-m.m11 * u * r - m.d22 * v + d[1]) / m.m22;
-  return {smp.diag.s1, smp.diag.s2, smp.diag.ue, v_dot - w.alpha_v_dot, m.m22 * w.alpha_u - m.m11 * u};
+  return {smp.diag[kChS1], smp.diag[kChS2], smp.diag[kChUe], v_dot - w.alpha_v_dot, m.m22 * w.alpha_u - m.m11 * u};
 }
 
 using Law = std::function<void(const SurfaceValues&, double& s1_law, double& s2_law)>;
@@ -179,8 +179,8 @@ TEST(BaselineIdentity, NftsmWithoutFastTermsIsNtsm) {
     lb.derivative(t, xb, dxb, &sb);
     for (int i : {0, 2})
       EXPECT_NEAR(sa.tau_cmd[i], sb.tau_cmd[i], 1e-9 * (1 + std::fabs(sb.tau_cmd[i]))) << "k=" << k << " i=" << i;
-    EXPECT_NEAR(sa.diag.s1, sb.diag.s1, 1e-12 * (1 + std::fabs(sb.diag.s1)));
-    EXPECT_NEAR(sa.diag.s2, sb.diag.s2, 1e-12 * (1 + std::fabs(sb.diag.s2)));
+    EXPECT_NEAR(sa.diag[kChS1], sb.diag[kChS1], 1e-12 * (1 + std::fabs(sb.diag[kChS1])));
+    EXPECT_NEAR(sa.diag[kChS2], sb.diag[kChS2], 1e-12 * (1 + std::fabs(sb.diag[kChS2])));
   }
 }
 

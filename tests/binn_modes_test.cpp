@@ -67,7 +67,7 @@ TEST(BinnModes, SurgeLawDiffersFromExactOnlyByTheBinnSubstitution) {
     EXPECT_NEAR(tb[0] - te[0], binn.nominal.m11 * (Xu_dot - w.alpha_u_dot), 1e-6 * (1 + std::fabs(tb[0])));
     EXPECT_DOUBLE_EQ(d1[1], Xu_dot);  // the BINN state integrates eq. 29
     EXPECT_DOUBLE_EQ(d1[2], shunting_rate(P.A2, P.B2, P.D2, xc[2], w.omega));  // eq. 39 with input omega
-    EXPECT_DOUBLE_EQ(g1.s1, g2.s1);
+    EXPECT_DOUBLE_EQ(g1[kChS1], g2[kChS1]);
   }
 }
 
@@ -190,8 +190,8 @@ TEST(BinnModes, BoundaryLayerIsTheQuotientWithinAnUlpAndExactForASubnormalDelta)
   double xc[3] = {0.0, 0.5, 0.2}, xc_dot[3];
   ControlDiagnostics d;
   const Vec3 tau = c->compute(5.0, x, ref, est, xc, xc_dot, d);
-  ASSERT_EQ(d.ue, 0.0);
-  ASSERT_EQ(d.s1, 0.0);
+  ASSERT_EQ(d[kChUe], 0.0);
+  ASSERT_EQ(d[kChS1], 0.0);
   EXPECT_TRUE(std::isfinite(tau[0])) << tau[0];
   EXPECT_TRUE(std::isfinite(c->compute_stage(5.0, x, ref, est, xc, xc_dot)[0]));
 }

@@ -109,7 +109,7 @@ TEST_F(PluginCli, CheckPluginRunsTheConformanceChecksOnTheExample) {
 }
 
 TEST_F(PluginCli, EachRefusalIsExit2NamingThePluginAndTheReason) {
-  expect_refused(plugin("test_plugin_2"), "was built against plug-in API version 999, this usvbench has version 1");
+  expect_refused(plugin("test_plugin_2"), "was built against plug-in API version 1, this usvbench has version 2");
   expect_refused(plugin("test_plugin_3"), "has no symbol usvbench_plugin_register");
   expect_refused(plugin("test_plugin_4"), "has no symbol usvbench_plugin_api_version");
   expect_refused(plugin("test_plugin_5"), "duplicate controller type \"binn_ntsm\" (already registered by built-in)");

@@ -31,10 +31,7 @@ std::string first_difference(const std::vector<Sample>& a, const std::vector<Sam
     const bool ok = same_bits(p.t, q.t) && same_bits(p.x.eta, q.x.eta) && same_bits(p.x.nu, q.x.nu) &&
                     same_bits(p.ref.xd, q.ref.xd) && same_bits(p.ref.yd, q.ref.yd) && same_bits(p.tau, q.tau) &&
                     same_bits(p.tau_cmd, q.tau_cmd) && same_bits(p.tau_d, q.tau_d) &&
-                    same_bits(p.tau_d_hat, q.tau_d_hat) && same_bits(p.diag.s1, q.diag.s1) &&
-                    same_bits(p.diag.s2, q.diag.s2) && same_bits(p.diag.ue, q.diag.ue) &&
-                    same_bits(p.diag.ve, q.diag.ve) && same_bits(p.diag.alpha_u, q.diag.alpha_u) &&
-                    same_bits(p.diag.alpha_v, q.diag.alpha_v) && p.diag.b_guarded == q.diag.b_guarded &&
+                    same_bits(p.tau_d_hat, q.tau_d_hat) && std::memcmp(p.diag.value.data(), q.diag.value.data(), sizeof p.diag.value) == 0 &&
                     p.saturated == q.saturated && p.has_state_estimate == q.has_state_estimate &&
                     same_bits(p.eta_hat, q.eta_hat) && same_bits(p.nu_hat, q.nu_hat);
     if (!ok) return "sample " + std::to_string(i) + " (t = " + std::to_string(p.t) + ")";

@@ -62,8 +62,8 @@ Probe probe(const Scenario& sc, const std::vector<Point>& pts) {
     est.tau_d_hat = {500.0, 50.0, 5e3};
     ControlDiagnostics d;
     c.compute(p.t, p.x, p.ref, est, xc.data(), xc_dot.data(), d);
-    pr.alpha_u.push_back(d.alpha_u);
-    pr.alpha_v.push_back(d.alpha_v);
+    pr.alpha_u.push_back(d[kChAlphaU]);
+    pr.alpha_v.push_back(d[kChAlphaV]);
     pr.omega.push_back(virtual_law(virtual_law_of(c)->virtual_law_gains(), p.x, p.ref).omega);
   }
   return pr;

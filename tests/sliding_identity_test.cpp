@@ -35,9 +35,9 @@ SurfaceValues surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
   const double u = vs.nu[0], v = vs.nu[1], r = vs.nu[2];
   const double v_dot = (-m.m11 * u * r - m.d22 * v + d[1]) / m.m22;
   SurfaceValues out;
-  out.s1 = smp.diag.s1;
-  out.s2 = smp.diag.s2;
-  out.ue = smp.diag.ue;
+  out.s1 = smp.diag[kChS1];
+  out.s2 = smp.diag[kChS2];
+  out.ue = smp.diag[kChUe];
   out.ve_dot = v_dot - w.alpha_v_dot;
   out.b = m.m22 * w.alpha_u - m.m11 * u;
   return out;

@@ -34,12 +34,11 @@ usv::Vec3 LosPid::compute(double, const usv::VesselState& x, const usv::RefPoint
   xc_dot[1] = e_psi;
   const double tau_u = m_.d11 * u_d + m_.m11 * (p_.kp_u * e_u + p_.ki_u * xc[0]);
   const double tau_r = m_.d33 * x.nu[2] + m_.m33 * (p_.kp_psi * e_psi + p_.ki_psi * xc[1] - p_.kd_psi * x.nu[2]);
-  diag.ue = -e_u;
-  diag.ve = 0.0;
-  diag.alpha_u = u_d;
-  diag.extra[0] = cross;
-  diag.extra[1] = psi_d;
-  diag.extra[2] = e_psi;
+  diag[0] = u_d;  // in the order of diagnostic_channels()
+  diag[1] = e_u;
+  diag[2] = cross;
+  diag[3] = psi_d;
+  diag[4] = e_psi;
   return usv::Vec3(tau_u, 0.0, tau_r);
 }
 

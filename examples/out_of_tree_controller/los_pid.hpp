@@ -12,9 +12,10 @@
 //   tau_r = d33 r + m33 (kp_psi e_psi + ki_psi z_psi - kd_psi r),  z_psi' = e_psi
 // with e_psi = psi_d - psi wrapped to (-pi, pi] and the nominal model's
 // m11, d11, m33, d33 (ControllerContext::nominal). Its two states are the
-// integrals z_u, z_psi. Diagnostics: ue = u - u_d (surge error), ve = 0, and
-// the channels e_ct (cross-track error), psi_d, e_psi; e_ct and e_psi are its
-// divergence quantities.
+// integrals z_u, z_psi. Its diagnostic channels: u_d, e_u = u_d - u (surge
+// error), e_ct (cross-track error), psi_d, e_psi; e_ct and e_psi are its
+// divergence quantities. It declares no ue/ve (velocity errors of the paper's
+// virtual law), so its iae_ue, iae_ve and settling_time_velocity are null.
 #pragma once
 
 #include <string>
@@ -52,7 +53,7 @@ class LosPid final : public usv::Controller {
   usv::Vec3 compute(double t, const usv::VesselState& x, const usv::RefPoint& ref, const usv::DisturbanceEstimate& d_hat,
                     const double* xc, double* xc_dot, usv::ControlDiagnostics& diag) const override;
   usv::json to_json() const override;
-  std::vector<std::string> extra_diagnostic_names() const override { return {"e_ct", "psi_d", "e_psi"}; }
+  std::vector<std::string> diagnostic_channels() const override { return {"u_d", "e_u", "e_ct", "psi_d", "e_psi"}; }
   std::vector<std::string> divergence_quantities() const override { return {"e_ct", "e_psi"}; }
 
  private:

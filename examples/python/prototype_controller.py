@@ -27,6 +27,7 @@ class PursuitController:
     the speed and course of (xd1, yd1) + kp (xd - x, yd - y)."""
 
     state_size = 1
+    diagnostic_channels = ("e_u",)  # the speed error u_d - u, a trajectory column
 
     def __init__(self, vessel, kp=0.5, ku=1.0, ki=0.05, kpsi=1.5, kr=3.0):
         self.m11, self.m22, self.m33 = (float(vessel[k]) for k in ("m11", "m22", "m33"))
@@ -48,7 +49,7 @@ class PursuitController:
         tau_u = self.m11 * (self.ku * eu + self.ki * xc[0]) - self.m22 * v * r + self.d11 * u - d_hat[0]
         rd = self.kpsi * e
         tau_r = self.m33 * self.kr * (rd - r) - (self.m11 - self.m22) * u * v + self.d33 * r - d_hat[2]
-        return tau_u, tau_r, (eu,), {"ue": eu}
+        return tau_u, tau_r, (eu,), {"e_u": eu}
 
 
 METRICS = ("iae", "itae", "rms_ep_steady", "final_ep", "settling_time", "effort_tau_u", "effort_tau_r")

@@ -1,9 +1,11 @@
 // The conformance checks (experiments/run/conformance.hpp).
 #include "experiments/run/conformance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -45,13 +47,11 @@ class Collect final : public SampleSink {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool same_bits(const Vec3& a, const Vec3& b) { return same_bits(a[0], b[0]) && same_bits(a[1], b[1]) && same_bits(a[2], b[2]); }
 bool same_sample(const Sample& a, const Sample& b) {
-  bool extra = true;
-  for (int i = 0; i < ControlDiagnostics::kMaxExtra; ++i) extra = extra && same_bits(a.diag.extra[i], b.diag.extra[i]);
-  return extra && same_bits(a.t, b.t) && same_bits(a.x.eta, b.x.eta) && same_bits(a.x.nu, b.x.nu) &&
+  bool diag = true;
+  for (int i = 0; i < ControlDiagnostics::kMaxChannels; ++i) diag = diag && same_bits(a.diag[i], b.diag[i]);
+  return diag && same_bits(a.t, b.t) && same_bits(a.x.eta, b.x.eta) && same_bits(a.x.nu, b.x.nu) &&
          same_bits(a.tau, b.tau) && same_bits(a.tau_cmd, b.tau_cmd) && same_bits(a.tau_d, b.tau_d) &&
-         same_bits(a.tau_d_hat, b.tau_d_hat) && same_bits(a.diag.s1, b.diag.s1) && same_bits(a.diag.s2, b.diag.s2) &&
-         same_bits(a.diag.ue, b.diag.ue) && same_bits(a.diag.ve, b.diag.ve) && a.diag.b_guarded == b.diag.b_guarded &&
-         same_bits(a.eta_hat, b.eta_hat) && same_bits(a.nu_hat, b.nu_hat);
+         same_bits(a.tau_d_hat, b.tau_d_hat) && same_bits(a.eta_hat, b.eta_hat) && same_bits(a.nu_hat, b.nu_hat);
 }
 
 std::string num(double v) {
@@ -59,6 +59,13 @@ std::string num(double v) {
   s.precision(17);
   s << v;
   return s.str();
+}
+
+// The value of the named channel in a sample; NaN (a failed check) when not declared.
+double channel_value(const Sample& s, const std::vector<std::string>& channels, const std::string& name) {
+  for (std::size_t i = 0; i < channels.size(); ++i)
+    if (channels[i] == name) return s.diag[static_cast<int>(i)];
+  return std::nan("");
 }
 
 // Controller and observer states initialised for the vessel state written in x.
@@ -85,6 +92,7 @@ void finite_control(Ctx& c) {
   const Scenario sc = build_scenario(plugin_scenario(c));
   const ClosedLoop loop(sc);
   const VirtualLawQueries* law = virtual_law_of(*sc.controller);
+  const std::vector<std::string> channels = sc.controller->diagnostic_channels();
   // Exactly on the reference with nu = J(psi)^T [xd', yd'] (eq. 11 at zero position error:
   // alpha_u = c xd' + s yd', alpha_v = -s xd' + c yd' whatever k1, k2, D).
   for (double t : {0.0, 10.0, 37.5}) {
@@ -98,10 +106,12 @@ void finite_control(Ctx& c) {
       const Sample smp = expect_finite_output(c, loop, t, x, where);
       if (!law) continue;  // the rest is eq. 11, of the controllers on the virtual law
       const double au = cs * ref.xd1 + sn * ref.yd1;
-      c.expect(std::fabs(smp.diag.ue) <= 1e-12, where + ": ue = " + num(smp.diag.ue) + ", eq. 11 gives 0");
-      c.expect(std::fabs(smp.diag.ve) <= 1e-12, where + ": ve = " + num(smp.diag.ve) + ", eq. 11 gives 0");
-      c.expect(std::fabs(smp.diag.alpha_u - au) <= 1e-12 * (1 + std::fabs(ref.xd1) + std::fabs(ref.yd1)),
-               where + ": alpha_u = " + num(smp.diag.alpha_u) + ", eq. 11 gives " + num(au));
+      const double ue = channel_value(smp, channels, "ue"), ve = channel_value(smp, channels, "ve");
+      const double alpha_u = channel_value(smp, channels, "alpha_u");
+      c.expect(std::fabs(ue) <= 1e-12, where + ": ue = " + num(ue) + ", eq. 11 gives 0");
+      c.expect(std::fabs(ve) <= 1e-12, where + ": ve = " + num(ve) + ", eq. 11 gives 0");
+      c.expect(std::fabs(alpha_u - au) <= 1e-12 * (1 + std::fabs(ref.xd1) + std::fabs(ref.yd1)),
+               where + ": alpha_u = " + num(alpha_u) + ", eq. 11 gives " + num(au));
     }
   }
   std::mt19937_64 gen(2024);
@@ -114,6 +124,44 @@ void finite_control(Ctx& c) {
     init_internal(sc, loop, t, x);
     for (int i = 6; i < x.size(); ++i) x[i] += 0.1 * U(gen);  // internal states off their initial values
     expect_finite_output(c, loop, t, x, "random state " + std::to_string(k));
+  }
+}
+
+// The declared channels are unique, non-empty and fit ControlDiagnostics; compute()
+// writes every one of them (a NaN-initialised slot left NaN fails) and no slot past them.
+void channels_written(Ctx& c) {
+  if (c.family != "controller") return;
+  // build_scenario checks the declarations (channel_use): unique, non-empty,
+  // not a harness column, at most kMaxChannels, divergence quantities among them.
+  std::unique_ptr<Scenario> built;
+  try {
+    built = std::make_unique<Scenario>(build_scenario(plugin_scenario(c)));
+  } catch (const InputError& e) {
+    return c.fail(e.what());
+  }
+  const Scenario& sc = *built;
+  const Controller& ctl = *sc.controller;
+  const std::vector<std::string> names = ctl.diagnostic_channels();
+  const int n = static_cast<int>(names.size());
+  const ClosedLoop loop(sc);
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int k = 0; k < 10; ++k) {
+    const double t = 50.0 + 40.0 * U(gen);
+    const RefPoint ref = sc.reference->eval(t);
+    StateVec x = loop.initial_state();
+    x.head<6>() << ref.xd + 20 * U(gen), ref.yd + 20 * U(gen), 3.0 * U(gen), 8 + 4 * U(gen), U(gen), 0.2 * U(gen);
+    init_internal(sc, loop, t, x);
+    const VesselState vs = vessel_state(x);
+    std::vector<double> xc_dot(static_cast<std::size_t>(std::max(1, ctl.state_size())));
+    ControlDiagnostics d;
+    d.value.fill(std::nan(""));
+    ctl.compute(t, vs, ref, DisturbanceEstimate{}, x.data() + loop.controller_offset(), xc_dot.data(), d);
+    const std::string where = "state " + std::to_string(k) + ": ";
+    for (int i = 0; i < ControlDiagnostics::kMaxChannels; ++i) {
+      if (i < n) c.expect(!std::isnan(d[i]), where + "channel \"" + names[i] + "\" (slot " + std::to_string(i) + ") not written");
+      else c.expect(std::isnan(d[i]), where + "slot " + std::to_string(i) + " written, but only " + std::to_string(n) + " channels are declared");
+    }
   }
 }
 
@@ -170,7 +218,9 @@ void tracks(Ctx& c) {
 
 }  // namespace
 
-std::vector<std::string> check_names() { return {"finite_control", "repeatable", "round_trip", "unknown_key", "tracks"}; }
+std::vector<std::string> check_names() {
+  return {"channels", "finite_control", "repeatable", "round_trip", "unknown_key", "tracks"};
+}
 
 std::vector<Failure> run_check(const std::string& family, const std::string& name, const std::string& check) {
   Ctx c{family, name, check, {}};
@@ -179,7 +229,8 @@ std::vector<Failure> run_check(const std::string& family, const std::string& nam
     return c.out;
   }
   try {
-    if (check == "finite_control") finite_control(c);
+    if (check == "channels") channels_written(c);
+    else if (check == "finite_control") finite_control(c);
     else if (check == "repeatable") repeatable(c);
     else if (check == "round_trip") round_trip(c);
     else if (check == "unknown_key") unknown_key(c);

@@ -5,6 +5,11 @@
 //  - a controller with its own defaults ({"type": name}) and the ideal observer;
 //  - an observer with its own defaults and the scenario's binn_ntsm gains.
 // The checks:
+//  channels            the controller's diagnostic channels are unique, non-empty
+//                      names (at most ControlDiagnostics::kMaxChannels), its
+//                      divergence quantities among them, and compute() at 10
+//                      random states writes exactly them: every declared slot
+//                      of a NaN-filled ControlDiagnostics, no slot past them;
 //  finite_control      finite command, derivative, estimate and divergence
 //                      quantities on the reference and at 50 random states; no
 //                      sway force; a controller on the virtual law (eq. 11) has

@@ -1,5 +1,6 @@
 #include "experiments/run/recorder.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -9,25 +10,59 @@
 
 namespace usv {
 
-const char* CsvRecorder::header() {
-  return "t,x,y,psi,u,v,r,x_d,y_d,tau_u,tau_r,tau_du,tau_dv,tau_dr,tau_du_hat,tau_dv_hat,tau_dr_hat,s1,s2,"
-         "e_p,ue,ve,alpha_u,alpha_v,tau_u_cmd,tau_r_cmd,b_guarded,"
-         "x_hat,y_hat,psi_hat,u_hat,v_hat,r_hat";
+TrajectoryColumns::TrajectoryColumns(const std::vector<std::string>& channels) {
+  if (channels.size() > static_cast<std::size_t>(ControlDiagnostics::kMaxChannels))
+    throw std::invalid_argument("TrajectoryColumns: more channels than ControlDiagnostics::kMaxChannels");
+  std::vector<bool> placed(channels.size(), false);
+  int harness = 0;
+  for (const auto& c : kTrajectoryColumns) {
+    if (!c.channel_slot) {
+      names_.emplace_back(c.name);
+      source_.push_back(harness++);
+      continue;
+    }
+    const auto it = std::find(channels.begin(), channels.end(), c.name);
+    if (it == channels.end()) continue;  // a slot the controller does not declare
+    const auto i = static_cast<std::size_t>(it - channels.begin());
+    placed[i] = true;
+    names_.push_back(*it);
+    source_.push_back(-1 - static_cast<int>(i));
+  }
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    if (placed[i]) continue;
+    names_.push_back(channels[i]);
+    source_.push_back(-1 - static_cast<int>(i));
+  }
 }
 
-std::string CsvRecorder::header(const std::vector<std::string>& extra_names) {
-  std::string h = header();
-  for (const auto& n : extra_names) h += "," + n;
+std::string TrajectoryColumns::header() const {
+  std::string h;
+  for (const auto& n : names_) h += (h.empty() ? "" : ",") + n;
   return h;
 }
 
-CsvRecorder::CsvRecorder(const std::string& path, std::vector<std::string> extra_names)
-    : path_(path), n_extra_(extra_names.size()) {
-  if (n_extra_ > static_cast<std::size_t>(ControlDiagnostics::kMaxExtra))
-    throw std::invalid_argument("CsvRecorder: more extra columns than ControlDiagnostics::kMaxExtra");
+void TrajectoryColumns::row(const Sample& s, double* out) const {
+  const double xe = s.x.eta[0] - s.ref.xd, ye = s.x.eta[1] - s.ref.yd;
+  const double nan = std::nan("");
+  const bool est = s.has_state_estimate;
+  // The harness quantities, in the order of the non-slot entries of kTrajectoryColumns.
+  const double h[kHarnessColumns] = {s.t, s.x.eta[0], s.x.eta[1], s.x.eta[2], s.x.nu[0], s.x.nu[1], s.x.nu[2],
+                                     s.ref.xd, s.ref.yd, s.tau[0], s.tau[2], s.tau_d[0], s.tau_d[1], s.tau_d[2],
+                                     s.tau_d_hat[0], s.tau_d_hat[1], s.tau_d_hat[2], std::sqrt(xe * xe + ye * ye),
+                                     s.tau_cmd[0], s.tau_cmd[2], est ? s.eta_hat[0] : nan, est ? s.eta_hat[1] : nan,
+                                     est ? s.eta_hat[2] : nan, est ? s.nu_hat[0] : nan, est ? s.nu_hat[1] : nan,
+                                     est ? s.nu_hat[2] : nan};
+  for (std::size_t k = 0; k < source_.size(); ++k) {
+    const int src = source_[k];
+    out[k] = src >= 0 ? h[src] : s.diag[-1 - src];
+  }
+}
+
+CsvRecorder::CsvRecorder(const std::string& path, const std::vector<std::string>& channels)
+    : path_(path), columns_(channels) {
   f_ = open_for_writing(path);
   line_.reserve(1024);
-  line_ = header(extra_names);
+  line_ = columns_.header();
   line_ += '\n';
   try {
     write_all(f_, line_, path_);
@@ -57,28 +92,13 @@ void put(std::string& out, double v) {
 }
 }  // namespace
 
-void CsvRecorder::row_values(const Sample& s, std::size_t n_extra, double* out) {
-  const double xe = s.x.eta[0] - s.ref.xd, ye = s.x.eta[1] - s.ref.yd;
-  const double vals[] = {s.t, s.x.eta[0], s.x.eta[1], s.x.eta[2], s.x.nu[0], s.x.nu[1], s.x.nu[2], s.ref.xd,
-                         s.ref.yd, s.tau[0], s.tau[2], s.tau_d[0], s.tau_d[1], s.tau_d[2], s.tau_d_hat[0],
-                         s.tau_d_hat[1], s.tau_d_hat[2], s.diag.s1, s.diag.s2, std::sqrt(xe * xe + ye * ye),
-                         s.diag.ue, s.diag.ve, s.diag.alpha_u, s.diag.alpha_v, s.tau_cmd[0], s.tau_cmd[2],
-                         s.diag.b_guarded ? 1.0 : 0.0};
-  std::size_t k = 0;
-  for (double v : vals) out[k++] = v;
-  const double nan = std::nan("");
-  for (int i = 0; i < 3; ++i) out[k++] = s.has_state_estimate ? s.eta_hat[i] : nan;
-  for (int i = 0; i < 3; ++i) out[k++] = s.has_state_estimate ? s.nu_hat[i] : nan;
-  for (std::size_t i = 0; i < n_extra; ++i) out[k++] = s.diag.extra[i];
-}
-
 void CsvRecorder::on_sample(const Sample& s) {
   // The run loop calls every sink at each output sample: stop here on SIGINT/SIGTERM.
   throw_if_interrupted();
   line_.clear();
-  double vals[kFixedColumns + ControlDiagnostics::kMaxExtra];
-  row_values(s, n_extra_, vals);
-  for (std::size_t i = 0; i < kFixedColumns + n_extra_; ++i) put(line_, vals[i]);
+  double vals[TrajectoryColumns::kMaxColumns];
+  columns_.row(s, vals);
+  for (std::size_t i = 0; i < columns_.size(); ++i) put(line_, vals[i]);
   line_ += '\n';
   write_all(f_, line_, path_);
 }

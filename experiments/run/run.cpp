@@ -15,7 +15,7 @@ namespace usv {
 namespace {
 MetricsAccumulator make_metrics(const Scenario& s) {
   return MetricsAccumulator(s.metrics.settling_band, (1.0 - s.metrics.steady_fraction) * s.sim.t_final,
-                            s.metrics.velocity_band);
+                            s.metrics.velocity_band, channel_use(*s.controller).ue >= 0);
 }
 std::string gigabytes(double b) {
   char buf[32];
@@ -69,7 +69,7 @@ RunOutcome run_to_dir(const json& scenario_json, const std::string& out_dir, con
   ProgressFn progress;
   if (opt.progress) progress = [&bar](double t, double tf) { bar.update(t, tf); };
   if (opt.write_trajectory) {
-    CsvRecorder rec(out.staged("trajectory.csv"), s.controller->extra_diagnostic_names());
+    CsvRecorder rec(out.staged("trajectory.csv"), s.controller->diagnostic_channels());
     SinkFanout both({&rec, &metrics});
     r.status = run_simulation(s, both, progress);
     rec.close();

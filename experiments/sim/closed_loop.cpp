@@ -1,6 +1,8 @@
 #include "experiments/sim/closed_loop.hpp"
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace usv {
 namespace {
@@ -15,8 +17,10 @@ std::string divergence_names(const Controller& c) {
 ClosedLoop::ClosedLoop(const Scenario& s)
     : s_(s), vessel_(s.vessel), sea_(s), nc_(s.controller->state_size()), no_(s.observer->state_size()),
       n_(6 + nc_ + no_ + sea_.actuator_states()),
-      divergence_mask_(divergence_mask(*s.controller)),
-      divergence_what_((divergence_mask_ == 3u ? "sliding surface " : "controller quantity ") +
+      use_(channel_use(*s.controller)),
+      divergence_what_((s.controller->divergence_quantities() == std::vector<std::string>{"s1", "s2"}
+                            ? "sliding surface "
+                            : "controller quantity ") +
                        divergence_names(*s.controller) + " is not finite") {}
 
 StateVec ClosedLoop::initial_state() const {
@@ -71,9 +75,8 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
   const double* xo = x.data() + 6 + nc_;
   double* xo_dot = dx.data() + 6 + nc_;
   s_.observer->evaluate(t, y, xo, est, xo_dot);
-  // Recorded: the diagnostics straight into the record, from a fresh one (a
-  // controller writes only its own extras). Otherwise into a fresh record of
-  // this frame: a node reads only ue, ve, b_guarded and the divergence quantities.
+  // Recorded: the diagnostics straight into the record. Otherwise into a
+  // record of this frame: a node reads only the channels of use_.
   ControlDiagnostics local;
   if (rec) rec->diag = ControlDiagnostics{};
   ControlDiagnostics& diag = rec ? rec->diag : local;
@@ -84,13 +87,14 @@ Vec3 ClosedLoop::control(const TimeInputs& in, const StateVec& x, StateVec& dx, 
     info->t = t;
     const double xe = vs.eta[0] - ref.xd, ye = vs.eta[1] - ref.yd;
     info->ep = std::sqrt(xe * xe + ye * ye);
-    info->ue = diag.ue;
-    info->ve = diag.ve;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    info->ue = use_.ue >= 0 ? diag[use_.ue] : nan;  // null velocity error metrics without them
+    info->ve = use_.ve >= 0 ? diag[use_.ve] : nan;
     info->tau = tau;
     info->tau_d_hat = est.tau_d_hat;
     info->saturated = vessel_.saturated(tau_cmd);
     info->rate_saturated = sea_.actuator_on() && sea_.actuator().rate_limited(tau_cmd, x.data() + actuator_offset());
-    info->b_guarded = diag.b_guarded;
+    info->b_guarded = use_.b_guarded >= 0 && diag[use_.b_guarded] != 0.0;
     info->command_finite = tau_cmd.allFinite();
     // A surface can overflow while sat() keeps the command finite (|ue|^(p1/q1) for a huge p1/q1).
     info->surfaces_finite = quantities_finite(diag);

@@ -80,11 +80,10 @@ class ClosedLoop {
   const Scenario& scenario() const { return s_; }
   // The controller's divergence quantities in `diag` are all finite (Controller::divergence_quantities).
   bool quantities_finite(const ControlDiagnostics& diag) const {
-    if (divergence_mask_ == 3u) return std::isfinite(diag.s1) && std::isfinite(diag.s2);  // the virtual law's
-    bool ok = !(divergence_mask_ & 1u) || std::isfinite(diag.s1);
-    ok = ok && (!(divergence_mask_ & 2u) || std::isfinite(diag.s2));
-    for (int i = 0; i < ControlDiagnostics::kMaxExtra; ++i)
-      ok = ok && (!(divergence_mask_ & (4u << i)) || std::isfinite(diag.extra[i]));
+    if (use_.divergence_mask == 3u) return std::isfinite(diag[0]) && std::isfinite(diag[1]);  // the virtual law's s1, s2
+    bool ok = true;
+    for (int i = 0; i < ControlDiagnostics::kMaxChannels; ++i)
+      ok = ok && (!(use_.divergence_mask & (1u << i)) || std::isfinite(diag[i]));
     return ok;
   }
   // The divergence reason of a node whose quantities are not finite.
@@ -156,7 +155,7 @@ class ClosedLoop {
   Vessel vessel_;
   SeaLoop sea_;
   int nc_, no_, n_;
-  unsigned divergence_mask_;    // divergence_mask(controller): the quantities a node checks
+  ChannelUse use_;               // channel_use(controller): the channels a node reads
   std::string divergence_what_;  // how the divergence reason names them
 };
 

@@ -210,31 +210,8 @@ Scenario build_scenario(const json& j) {
   const int actuator_states = s.vessel.actuator_dynamics() ? 2 : 0;
   if (6 + s.controller->state_size() + s.observer->state_size() + actuator_states > kMaxStateSize)
     throw InputError("controller/observer: closed-loop state exceeds " + std::to_string(kMaxStateSize));
-  divergence_mask(*s.controller);  // the controller's declarations are consistent
+  channel_use(*s.controller);  // the controller's declarations are consistent
   return s;
-}
-
-unsigned divergence_mask(const Controller& c) {
-  const std::string type = c.to_json().value("type", std::string("?"));
-  const auto extra = c.extra_diagnostic_names();
-  if (extra.size() > static_cast<std::size_t>(ControlDiagnostics::kMaxExtra))
-    throw InputError("controller \"" + type + "\": declares " + std::to_string(extra.size()) +
-                     " diagnostic channels, at most " + std::to_string(ControlDiagnostics::kMaxExtra));
-  unsigned mask = 0;
-  for (const auto& q : c.divergence_quantities()) {
-    if (q == "s1") {
-      mask |= 1u;
-    } else if (q == "s2") {
-      mask |= 2u;
-    } else {
-      const auto it = std::find(extra.begin(), extra.end(), q);
-      if (it == extra.end())
-        throw InputError("controller \"" + type + "\": divergence quantity \"" + q +
-                         "\" is neither s1, s2 nor one of its diagnostic channels");
-      mask |= 4u << (it - extra.begin());
-    }
-  }
-  return mask;
 }
 
 json Scenario::resolved() const {

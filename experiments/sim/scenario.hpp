@@ -106,12 +106,18 @@ struct Scenario {
 // Builds and validates; throws InputError naming the key on bad input.
 Scenario build_scenario(const json& j);
 
-// The controller's divergence quantities (Controller::divergence_quantities) as
-// a mask: bit 0 = ControlDiagnostics::s1, bit 1 = s2, bit 2 + i = extra[i].
-// A name that is neither s1, s2 nor one of its extra_diagnostic_names() is an
-// InputError naming the controller type; so is a controller that declares
-// more extra channels than ControlDiagnostics::kMaxExtra.
-unsigned divergence_mask(const Controller& c);
+// What the run loop reads from a controller's diagnostic channels
+// (Controller::diagnostic_channels), found by name once per run.
+struct ChannelUse {
+  unsigned divergence_mask = 0;  // bit i: channel i is a divergence quantity
+  int ue = -1, ve = -1;          // the velocity errors' channels; both -1 unless both are declared
+  int b_guarded = -1;            // the guard's channel; -1: not declared
+};
+// Checks the controller's declarations: at most ControlDiagnostics::kMaxChannels
+// channels, unique, non-empty, none a harness column of trajectory.csv
+// (core/trajectory_columns.hpp), and every divergence quantity one of them;
+// an InputError naming the controller type otherwise.
+ChannelUse channel_use(const Controller& c);
 
 // Reads a JSON file; malformed JSON is an InputError with file, line and column.
 json load_json_file(const std::string& path);

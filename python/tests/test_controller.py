@@ -34,6 +34,7 @@ class ConstantThrust:
 class RampThrust:
     """One state xc with xc' = 1 (xc = t from xc(0) = 0) and tau_u = k xc: a ramp."""
     state_size = 1
+    diagnostic_channels = ("ue",)
 
     def __init__(self, k):
         self.k = k
@@ -139,3 +140,49 @@ def test_the_measured_state_and_reference_reach_the_controller():
     t, x, ref, d_hat = seen[0]
     assert t == 0 and x == (1, 2, 0.5, 0.1, 0, 0) and d_hat == (0, 0, 0)
     assert ref[:4] == (3, 4, 10, 1) and math.isclose(ref[4], 0) and math.isclose(ref[6], 0)
+
+
+class Channels:
+    """Declares its own diagnostic channels: q = t (dict form) or as a sequence, w = 2 t."""
+    state_size = 0
+
+    def __init__(self, channels=("q", "w"), form="dict", drop=None):
+        self.diagnostic_channels = channels
+        self.form, self.drop = form, drop
+
+    def compute(self, t, x, ref, d_hat, xc):
+        if self.form == "seq":
+            return 0.0, 0.0, [], (t, 2 * t)
+        d = {"q": t, "w": 2 * t}
+        if self.drop:
+            del d[self.drop]
+        return 0.0, 0.0, [], d
+
+
+def test_declared_channels_become_the_trajectory_columns():
+    for form in ("dict", "seq"):
+        r = usvbench.simulate(BASE, controller=Channels(form=form))
+        t = r.trajectory["t"]
+        assert np.array_equal(r.trajectory["q"], t), form
+        assert np.array_equal(r.trajectory["w"], 2 * t), form
+        # Not on the virtual law: no s1/s2/ue columns, and the velocity metrics are null.
+        assert not {"s1", "s2", "ue", "ve", "alpha_u", "b_guarded"} & set(r.trajectory), form
+        assert r.metrics["iae_ue"] is None and r.metrics["settling_time_velocity"] is None, form
+        assert r.metrics["b_guarded_steps"] == 0, form
+
+
+def test_channel_declarations_and_values_are_checked():
+    with pytest.raises(ValueError, match="must give every declared channel"):
+        usvbench.simulate(BASE, controller=Channels(drop="w"))
+    with pytest.raises(ValueError, match="unknown diagnostic \"w\""):
+        usvbench.simulate(BASE, controller=Channels(channels=("q",)))
+    with pytest.raises(ValueError, match="declares diagnostic_channels \\(q\\) but returned no diagnostics"):
+        class Silent:
+            state_size = 0
+            diagnostic_channels = ["q"]
+
+            def compute(self, t, x, ref, d_hat, xc):
+                return 0.0, 0.0
+        usvbench.simulate(BASE, controller=Silent())
+    with pytest.raises(ValueError, match="\"q\" is declared twice"):
+        usvbench.simulate(BASE, controller=Channels(channels=("q", "q")))

@@ -29,7 +29,7 @@ def test_the_python_law_and_its_cpp_twin_give_the_same_run():
     vessel = usvbench.simulate(path, set=["simulation.t_final=0.01"]).scenario["vessel"]
     py = usvbench.simulate(path, set=sets, controller=proto.PursuitController(vessel))
     cpp = usvbench.simulate(path, set=sets, controller=usvbench.pursuit_law_cpp(vessel))
-    for col in ("x", "y", "psi", "u", "v", "r", "tau_u", "tau_r", "ue"):
+    for col in ("x", "y", "psi", "u", "v", "r", "tau_u", "tau_r", "e_u"):
         a, b = py.trajectory[col], cpp.trajectory[col]
         assert np.array_equal(a, b), col  # the same operations in the same order: the same bits
     assert py.metrics["iae"] == cpp.metrics["iae"]

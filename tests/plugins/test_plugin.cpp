@@ -1,7 +1,7 @@
 // The plug-ins of tests/plugin_cli_test.cpp, one shared object per variant
 // (PLUGIN_VARIANT, tests/CMakeLists.txt):
 //   1 good: a controller "test_pd" (a copy of the example's los_pid under another name)
-//   2 the API version of another usvbench (999)
+//   2 API version 1: built against the usvbench before the named diagnostic channels
 //   3 no registration function
 //   4 no version symbol
 //   5 a duplicate type name (binn_ntsm)
@@ -18,7 +18,7 @@ extern "C" int usvbench_no_such_function_anywhere(int);
 #endif
 
 #if PLUGIN_VARIANT == 2
-extern "C" __attribute__((visibility("default"))) const int usvbench_plugin_api_version = 999;
+extern "C" __attribute__((visibility("default"))) const int usvbench_plugin_api_version = 1;
 #elif PLUGIN_VARIANT != 4
 extern "C" __attribute__((visibility("default"))) const int usvbench_plugin_api_version = usv::kPluginApiVersion;
 #endif
