@@ -83,6 +83,12 @@ TEST_F(PluginCli, LosPidTracksThePaperStraightPath) {
   auto col = [&](const std::string& n) { return std::find(cols.begin(), cols.end(), n) - cols.begin(); };
   const auto it = col("t"), ix = col("x"), iy = col("y"), ie = col("e_ct");
   ASSERT_LT(static_cast<std::size_t>(ie), cols.size()) << "no e_ct column";
+  // Its own channels (los_pid.hpp) after the harness columns, none of the virtual law's.
+  ASSERT_GE(cols.size(), 5u);
+  EXPECT_EQ(std::vector<std::string>(cols.end() - 5, cols.end()),
+            (std::vector<std::string>{"u_d", "e_u", "e_ct", "psi_d", "e_psi"}));
+  for (const char* n : {"s1", "s2", "ue", "ve", "alpha_u", "alpha_v", "b_guarded"})
+    EXPECT_EQ(static_cast<std::size_t>(col(n)), cols.size()) << n << " is a column of los_pid's trajectory";
   const double delta = 40.0, U = std::sqrt(101.0), v_max = 1e2 / 1.47e5, epsi_max = 2e4 / (6.36e7 * 1.0);
   const double bound = 10 * delta * (v_max / U + epsi_max);
   double worst = 0, e0 = 0;
@@ -103,7 +109,7 @@ TEST_F(PluginCli, LosPidTracksThePaperStraightPath) {
 TEST_F(PluginCli, CheckPluginRunsTheConformanceChecksOnTheExample) {
   const CliResult r = run({"check-plugin", plugin("los_pid_plugin")});
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("5 of 5 checks passed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("6 of 6 checks passed"), std::string::npos) << r.out;
   const CliResult bad = run({"check-plugin", plugin("test_plugin_2")});
   EXPECT_EQ(bad.exit_code, 2) << bad.err;
 }

@@ -66,7 +66,7 @@ run_without_trees runs.sh "$SRC" "$BUILD"
 
 ! grep -rq -F "$SRC/" "$TMP/b/CMakeCache.txt" "$TMP/b/CMakeFiles" || fail "the example saw the source tree"
 grep -q "los_pid .*\[from plug-in $SO\]" list.txt || fail "usvbench list does not show los_pid from the plug-in: $(cat list.txt)"
-grep -q "5 of 5 checks passed" check.txt || fail "check-plugin: $(cat check.txt)"
+grep -q "6 of 6 checks passed" check.txt || fail "check-plugin: $(cat check.txt)"
 grep -v '"wall_seconds' sim/metrics.json >sim.cmp
 grep -v '"wall_seconds' own/metrics.json >own.cmp
 cmp sim.cmp own.cmp || fail "the own program's metrics differ from the plug-in's"
