@@ -2,7 +2,7 @@
 """Prints the README's benchmark verdict section from a benchmark folder's
 design.json, verdicts.json and leaderboard.json (docs/benchmark/ for the
 shipped run), between the markers tests/readme_benchmark_test.cpp reads.
-Usage: benchmark_readme.py DIR"""
+Usage: benchmark_readme.py DIR [OUT] (OUT: write there instead of stdout)"""
 import json
 import sys
 
@@ -11,7 +11,30 @@ def g3(v):
     return "%.3g" % v
 
 
-def main(d):
+def words(design, verdicts, board, proposed, baselines):
+    """The verdict in sentences, from the same files as the tables."""
+    overall = {c["baseline"]: c for c in verdicts["comparisons"] if c["task"] == "overall"}
+    phrase = {"better": "better than %s", "worse": "worse than %s"}
+    parts = [phrase.get(overall[b]["verdict"], "not distinguishable from %s") % b for b in baselines]
+    robust = [b for b in baselines if overall[b]["tuning"] != "not robust to tuning"]
+    spread = next(r["tuning_spread"] for r in board["rows"] if r["controller"] == proposed and r["task"] == "overall")
+    claims = []
+    for r in verdicts["claims"]["results"]:
+        e = r.get("entries", [])
+        n = {k: sum(1 for x in e if x["outcome"] == k) for k in ("holds", "contradicted")}
+        if e and r["verdict"] not in ("holds", "does not hold"):
+            claims.append("%s %s (holds in %d, contradicted in %d of %d entries)" %
+                          (r["id"], r["verdict"], n["holds"], n["contradicted"], len(e)))
+        else:
+            claims.append("%s %s" % (r["id"], r["verdict"]))
+    return ("In words: overall, %s is %s. Overall verdicts that are the same under every tuning seed's gains: %s. "
+            "%s's overall held-out median score ranges from %s to %s over its tuning seeds. The paper's claims on "
+            "held-out draws (each judged per task and measure: the entries of verdicts.json `claims`): %s." %
+            (proposed, ", ".join(parts), ", ".join(robust) if robust else "none", proposed, g3(spread["min"]),
+             g3(spread["max"]), "; ".join(claims)))
+
+
+def main(d, out_path=None):
     design = json.load(open(d + "/design.json"))
     verdicts = json.load(open(d + "/verdicts.json"))
     board = json.load(open(d + "/leaderboard.json"))
@@ -49,9 +72,15 @@ def main(d):
         s = r["tuning_spread"]
         out.append("| %s | %s | %s - %s | %.2f |" % (r["controller"], g3(r["median_score"]["estimate"]), g3(s["min"]),
                                                       g3(s["max"]), r["p_rank1"]))
+    out += ["", words(design, verdicts, board, proposed, baselines)]
     out.append("<!-- benchmark-verdict:end -->")
-    print("\n".join(out))
+    text = "\n".join(out) + "\n"
+    if out_path:
+        with open(out_path, "w") as f:
+            f.write(text)
+    else:
+        sys.stdout.write(text)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], sys.argv[2] if len(sys.argv) > 2 else None)

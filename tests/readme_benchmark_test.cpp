@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/json_file.hpp"
+#include "core/process.hpp"
 #include "test_util.hpp"
 
 namespace usv {
@@ -133,6 +134,20 @@ TEST(ReadmeBenchmark, StatedSizesAreTheDesign) {
   EXPECT_NE(s.find("horizons x " + g3(d["profile"]["horizon_scale"].get<double>())), std::string::npos);
   EXPECT_NE(s.find("alpha " + g3(d["alpha"].get<double>())), std::string::npos);
   EXPECT_NE(s.find("Holm over the " + std::to_string(d["family"]["size"].get<long>()) + " comparisons"), std::string::npos);
+}
+
+// The whole section, the sentences "In words" included, is the generator's output on the
+// shipped files: a hand edit, or files regenerated without the README, fails here.
+TEST(ReadmeBenchmark, SectionIsTheGeneratorsOutputOnTheShippedFiles) {
+  const std::string out = ::testing::TempDir() + "readme_benchmark_section.md";
+  const ProgramExit e = run_program({"/usr/bin/python3", source_path("scripts/benchmark_readme.py"),
+                                     source_path("docs/benchmark"), out});
+  ASSERT_TRUE(e.ok()) << "benchmark_readme.py: " << e.describe();
+  std::string generated = slurp(out);
+  const auto end = generated.find("<!-- benchmark-verdict:end -->");
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ(section(), generated.substr(0, end));
+  EXPECT_NE(generated.find("In words: overall,"), std::string::npos);
 }
 
 }  // namespace
