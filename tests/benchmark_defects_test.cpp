@@ -131,12 +131,16 @@ TEST_F(Defects, CliRefusesRepeatedDrawsBeforeAnyRun) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-TEST(BenchmarkSuiteKeys, AFixedKeyThatIsAlsoTunedIsRefused) {
+TEST(BenchmarkSuiteKeys, AFixedKeyThatIsAlsoTunedWithAStartIsRefused) {
   json j = tiny_suite();
   j["controllers"][0]["controller"] = {{"lambda1", 5e4}};
+  // Without a start of its own the fixed value is where every tuning seed starts.
+  EXPECT_EQ(error_of(j), "");
+  EXPECT_EQ(start_gains(suite_from_json(j, "", {}), 0).front(), 5e4);
+  j["controllers"][0]["parameters"][0]["start"] = 2e4;
   const std::string m = error_of(j);
   EXPECT_HAS(m, "controllers.0.controller.lambda1");
-  EXPECT_HAS(m, "also tuned (controllers.0.parameters.0)");
+  EXPECT_HAS(m, "also tuned with a start (controllers.0.parameters.0.start)");
   j["controllers"][0]["controller"] = {{"lambda2", 5e4}};  // a fixed key that is not tuned is fine
   EXPECT_EQ(error_of(j), "");
 }

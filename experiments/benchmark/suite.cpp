@@ -73,10 +73,13 @@ void check_fixed_not_tuned(const json& fixed, const json& params, const std::str
     for (const auto& key : keys) {
       if (key.rfind("controller.", 0) != 0) continue;
       const std::string sub = key.substr(11);
-      if (json_at(fixed, sub))
+      // Without its own `start` the tune starts at the section's value, the fixed one (the
+      // way to give a start to a controller with no defaults, e.g. one written in Python);
+      // with one, the fixed value would never be used.
+      if (json_at(fixed, sub) && p.contains("start"))
         fail_key(path + ".controller", sub.c_str(),
-                 "is also tuned (" + path + ".parameters." + std::to_string(k) +
-                     "): a key is either fixed or tuned; the tune would overwrite the fixed value");
+                 "is also tuned with a start (" + path + ".parameters." + std::to_string(k) +
+                     ".start): the fixed value would never be used; drop one of them");
     }
   }
 }

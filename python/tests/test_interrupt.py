@@ -127,7 +127,7 @@ def test_the_gil_is_released_while_cpp_runs():
     th.start()
     try:
         usvbench.simulate(usvbench.data_path("scenarios/paper_straight.json"),
-                          set=["simulation.t_final=300", "simulation.output_interval=1"])
+                          set=["simulation.t_final=1500", "simulation.output_interval=1"])
     finally:
         t1 = time.monotonic()
         done.set()

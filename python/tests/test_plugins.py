@@ -64,7 +64,7 @@ def test_load_plugin_gives_simulate_the_plugins_type(tmp_path):
 
 
 @pytest.mark.parametrize("variant, reason", [
-    ("test_plugin_2", "was built against plug-in API version 999"),
+    ("test_plugin_2", "was built against plug-in API version 1, this usvbench has version 2"),
     ("test_plugin_8", 'the controller type name "python" is reserved'),
 ])
 def test_a_refused_plugin_is_a_value_error_naming_it(variant, reason):
