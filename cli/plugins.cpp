@@ -183,7 +183,13 @@ bool loaded_before(const std::string& path, std::size_t first_n) {
   const auto& p = plugins();
   for (std::size_t i = 0; i < first_n && i < p.size(); ++i) {
     std::error_code ec;
-    if (p[i].path == path || std::filesystem::equivalent(p[i].path, path, ec)) return true;
+    if (p[i].path != path && !std::filesystem::equivalent(p[i].path, path, ec)) continue;
+    // The same file again: its types are registered. A file rebuilt since cannot replace
+    // them in this process (the old code stays mapped), so it is refused, not ignored.
+    if (plugin_file_digest(path) != p[i].digest)
+      refuse(path, "has changed on disk since it was loaded in this process (its types are the old file's); "
+                   "start a new process to load the new file");
+    return true;
   }
   return false;
 }

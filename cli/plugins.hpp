@@ -23,7 +23,8 @@ void load_plugin(const std::string& path);
 // The plug-ins loaded so far, in loading order.
 const std::vector<LoadedPlugin>& loaded_plugins();
 
-// Whether one of the first `first_n` loaded plug-ins is the file at `path`.
+// Whether one of the first `first_n` loaded plug-ins is the file at `path`; an
+// InputError when it is but the file's bytes have changed since.
 bool loaded_before(const std::string& path, std::size_t first_n);
 
 }  // namespace usv::cli

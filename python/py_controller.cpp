@@ -51,6 +51,15 @@ std::string joined(const std::vector<std::string>& names) {
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
   return s.empty() ? "none" : s;
 }
+// The attribute, or a null object when the object has none (an attribute set to
+// None is there, and refused by the caller). Unlike hasattr, an exception
+// that the attribute's property raises reaches the caller instead of meaning "absent".
+py::object optional_attr(const py::handle& o, const char* name) {
+  if (PyObject* r = PyObject_GetAttrString(o.ptr(), name)) return py::reinterpret_steal<py::object>(r);
+  if (!PyErr_ExceptionMatches(PyExc_AttributeError)) throw py::error_already_set();
+  PyErr_Clear();
+  return py::object();
+}
 // The 4th value of compute(): a dict {channel: value} or a sequence of values,
 // each declared channel exactly once, into diag[0..n-1].
 void read_diagnostics(const py::handle& h, const std::vector<std::string>& channels, ControlDiagnostics& diag,
@@ -85,22 +94,30 @@ PyController::PyController(py::object obj, const VirtualLawParams& /*guidance: n
   if (!py::hasattr(obj_, "compute")) throw py::type_error("controller: " + class_name_ + " has no method compute");
   compute_ = obj_.attr("compute");
   // Both branches a plain object: a py::int_ on one side would convert the attribute with int().
-  py::object n = py::hasattr(obj_, "state_size") ? py::object(obj_.attr("state_size")) : py::object(py::int_(0));
+  py::object n = optional_attr(obj_, "state_size");
+  if (!n) n = py::int_(0);
   if (PyCallable_Check(n.ptr())) n = n();
   if (!py::isinstance<py::int_>(n) || py::isinstance<py::bool_>(n))
     throw py::value_error("controller " + class_name_ + ".state_size: must be an int in 0.." +
                           std::to_string(kMaxStateSize) + " (got " + what_is(n) + " " +
                           std::string(py::repr(n)).substr(0, 80) + ")");
-  n_ = n.cast<int>();
-  if (n_ < 0 || n_ > kMaxStateSize)
+  int overflow = 0;
+  const long long size = PyLong_AsLongLongAndOverflow(n.ptr(), &overflow);
+  if (overflow != 0 || size < 0 || size > kMaxStateSize)
     throw py::value_error("controller " + class_name_ + ".state_size: must be in 0.." + std::to_string(kMaxStateSize) +
-                          " (got " + std::to_string(n_) + ")");
-  if (py::hasattr(obj_, "diagnostic_channels")) {
-    py::object c = obj_.attr("diagnostic_channels");
+                          " (got " + std::string(py::repr(n)).substr(0, 80) + ")");
+  n_ = static_cast<int>(size);
+  py::object c = optional_attr(obj_, "diagnostic_channels");
+  if (c) {
     if (PyCallable_Check(c.ptr())) c = c();
     if (!py::isinstance<py::sequence>(c) || py::isinstance<py::str>(c))
       throw py::type_error("controller " + class_name_ + ".diagnostic_channels: must be a sequence of names");
-    for (const auto& name : c) channels_.push_back(py::str(name));
+    for (const auto& name : c) {
+      if (!py::isinstance<py::str>(name))
+        throw py::value_error("controller " + class_name_ + ".diagnostic_channels: every name must be a str (got " +
+                              what_is(name) + ")");
+      channels_.push_back(py::str(name));
+    }
   }
   if (py::hasattr(obj_, "init_state")) init_ = obj_.attr("init_state");
   else if (n_ > 0) throw py::type_error("controller: " + class_name_ + " has states but no method init_state");

@@ -145,6 +145,15 @@ TEST(BenchmarkSuiteKeys, AFixedKeyThatIsAlsoTunedWithAStartIsRefused) {
   EXPECT_EQ(error_of(j), "");
 }
 
+TEST(BenchmarkSuiteKeys, ATaskNamedLikeATuningSeedsFileIsRefusedBeforeAnyRun) {
+  // seed0 collided with tuned/<controller>/seed0.json: exit 6 after every run.
+  json j = tiny_suite();
+  j["tasks"][0]["name"] = "seed0";
+  EXPECT_HAS(error_of(j), "\"seed0\" is reserved: tuned/<controller>/seed<k>.json");
+  j["tasks"][0]["name"] = "seeded";  // only seed<digits> is a seed's file
+  EXPECT_EQ(error_of(j), "");
+}
+
 TEST(BenchmarkSuiteKeys, NamesThatDifferOnlyInCaseAndOverallInAnyCaseAreRefused) {
   json j = tiny_suite();
   j["controllers"][1]["name"] = "BINN_ntsm";

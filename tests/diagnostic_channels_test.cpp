@@ -197,6 +197,9 @@ TEST(DiagnosticChannels, BadDeclarationsAreRefusedNamingTheController) {
           code |= 8;
         if (!refused({{"channels", std::vector<std::string>(13, "q")}}, "declares 13 diagnostic channels, at most 12"))
           code |= 16;
+        // A comma or a line break would split trajectory.csv's header (29 fields over rows of 28).
+        if (!refused({{"channels", {"q", "a,b"}}}, "channel 1 \"a,b\" is not a name of at most 64 letters")) code |= 64;
+        if (!refused({{"channels", {"a\nb"}}}, "is not a name of at most 64 letters")) code |= 128;
         // The conformance check reports the same.
         register_controller("declared_twice", "test: a duplicate channel", [](const json&, const std::string&,
                                                                               const ControllerContext&) {

@@ -52,6 +52,10 @@ SuiteTask read_task(const json& e, std::size_t i, const json& shared_vars, const
   SuiteTask t;
   rd("name", t.name);
   check_name(t.name, path, "task");
+  // tuned/<controller>/ holds <task>.json beside seed<k>.json (one per tuning seed).
+  if (t.name.size() > 4 && t.name.compare(0, 4, "seed") == 0 &&
+      t.name.find_first_not_of("0123456789", 4) == std::string::npos)
+    fail_key(path, "name", "\"" + t.name + "\" is reserved: tuned/<controller>/seed<k>.json is tuning seed k's file");
   t.weight = tune_detail::read_number(rd, "weight", false, 1.0);
   if (!(t.weight > 0) || t.weight > 1e6) fail_key(path, "weight", "must be in (0, 1e6] (got " + format_number(t.weight) + ")");
   const double horizon = tune_detail::read_number(rd, "horizon", true, 0);

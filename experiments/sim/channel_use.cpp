@@ -19,6 +19,13 @@ ChannelUse channel_use(const Controller& c) {
   ChannelUse use;
   for (std::size_t i = 0; i < ch.size(); ++i) {
     if (ch[i].empty()) fail("diagnostic channel " + std::to_string(i) + " has an empty name");
+    // A channel is a trajectory.csv column and a JSON key: letters, digits and '_' only, so
+    // that no name can split or quote the CSV header.
+    if (ch[i].size() > 64 || !std::all_of(ch[i].begin(), ch[i].end(), [](char x) {
+          return (x >= 'a' && x <= 'z') || (x >= 'A' && x <= 'Z') || (x >= '0' && x <= '9') || x == '_';
+        }))
+      fail("diagnostic channel " + std::to_string(i) + " \"" + ch[i].substr(0, 64) +
+           "\" is not a name of at most 64 letters, digits and '_'");
     if (is_harness_column(ch[i])) fail("diagnostic channel \"" + ch[i] + "\" is a trajectory column of the harness");
     if (std::find(ch.begin(), ch.begin() + static_cast<std::ptrdiff_t>(i), ch[i]) != ch.begin() + static_cast<std::ptrdiff_t>(i))
       fail("diagnostic channel \"" + ch[i] + "\" is declared twice");

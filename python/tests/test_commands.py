@@ -116,3 +116,17 @@ def test_benchmark_goes_through_the_same_path(tmp_path):
 def test_an_unknown_option_is_the_cli_value_error(tmp_path):
     with pytest.raises(ValueError, match="--no-such-option"):
         usvbench.montecarlo(small_sweep(), tmp_path / "py", no_such_option=1)
+
+
+def test_only_the_file_references_of_a_dict_spec_are_made_absolute():
+    # A controller key named "base" is a value, not a path (it reached a factory as /cwd/mode_a).
+    spec = {"base": "scenarios/x.json", "train": {"sweep": "s.json"}, "test": {"sweep": "/abs/t.json"},
+            "tasks": [{"name": "a", "base": "b.json", "set": {"controller.base": "mode_a"}}],
+            "configurations": [{"name": "c", "controller": {"type": "p", "base": "mode_a", "sweep": "x"}}]}
+    out = usvbench._absolute_paths(spec)
+    assert out["base"] == os.path.abspath("scenarios/x.json")
+    assert out["train"]["sweep"] == os.path.abspath("s.json") and out["test"]["sweep"] == "/abs/t.json"
+    assert out["tasks"][0]["base"] == os.path.abspath("b.json")
+    assert out["tasks"][0]["set"]["controller.base"] == "mode_a"
+    assert out["configurations"][0]["controller"] == {"type": "p", "base": "mode_a", "sweep": "x"}
+    assert spec["base"] == "scenarios/x.json"  # the caller's dict is left as it was

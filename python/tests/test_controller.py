@@ -245,3 +245,42 @@ def test_channel_declarations_and_values_are_checked():
         usvbench.simulate(BASE, controller=Silent())
     with pytest.raises(ValueError, match="\"q\" is declared twice"):
         usvbench.simulate(BASE, controller=Channels(channels=("q", "q")))
+
+
+def test_an_attribute_that_raises_is_not_taken_for_absent():
+    class Raising:
+        @property
+        def state_size(self):
+            raise RuntimeError("state_size broke")
+
+        def compute(self, *a):
+            return 0.0, 0.0
+
+    class RaisingChannels:
+        @property
+        def diagnostic_channels(self):
+            raise RuntimeError("channels broke")
+
+        def compute(self, *a):
+            return 0.0, 0.0
+
+    class Huge:
+        state_size = 10 ** 30
+
+        def compute(self, *a):
+            return 0.0, 0.0
+
+    class NotNames:
+        diagnostic_channels = (1, None)
+
+        def compute(self, *a):
+            return 0.0, 0.0, [], {}
+
+    with pytest.raises(RuntimeError, match="state_size broke"):
+        usvbench.simulate(BASE, controller=Raising())
+    with pytest.raises(RuntimeError, match="channels broke"):
+        usvbench.simulate(BASE, controller=RaisingChannels())
+    with pytest.raises(ValueError, match=r"Huge\.state_size: must be in 0\.\.\d+ \(got 1000000000000000000000000000000\)"):
+        usvbench.simulate(BASE, controller=Huge())
+    with pytest.raises(ValueError, match=r"NotNames\.diagnostic_channels: every name must be a str \(got int\)"):
+        usvbench.simulate(BASE, controller=NotNames())

@@ -6,6 +6,7 @@ bit for bit; refusals are ValueErrors naming the plug-in and the reason."""
 
 import json
 import os
+import shutil
 
 import pytest
 
@@ -94,3 +95,24 @@ def test_the_plugin_needs_the_module_symbols_made_global():
     out = subprocess.run([sys.executable, "-c", code, plugin("los_pid_plugin")], capture_output=True, text=True,
                          check=True, timeout=120).stdout.split("\n")
     assert out[:2] == ["unresolved: True", "loaded: True"], out
+
+
+def test_a_plugin_file_rebuilt_since_it_was_loaded_is_refused(tmp_path):
+    # A file loaded once, then changed on disk: loading it again used to do nothing silently.
+    # In a fresh process, so that its type is not already registered by another test.
+    import subprocess
+    import sys
+    copy = tmp_path / "liblos_copy.so"
+    shutil.copyfile(plugin("los_pid_plugin"), copy)
+    code = ("import sys, usvbench\n"
+            "p = sys.argv[1]\n"
+            "usvbench.load_plugin(p)\n"
+            "usvbench.load_plugin(p)\n"  # unchanged: nothing to do
+            "open(p, 'ab').write(b'\\0')\n"
+            "try:\n"
+            "    usvbench.load_plugin(p)\n"
+            "except ValueError as e:\n"
+            "    print(e)\n")
+    out = subprocess.run([sys.executable, "-c", code, str(copy)], capture_output=True, text=True, check=True,
+                         timeout=120).stdout
+    assert "liblos_copy.so: has changed on disk since it was loaded" in out, out

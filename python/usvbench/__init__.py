@@ -11,6 +11,7 @@ and return the folder's tables. While C++ runs the GIL is released and Ctrl-C st
 (KeyboardInterrupt, temporaries removed). Bad input raises ValueError with the CLI's message.
 """
 
+import copy
 import json
 import math
 import os
@@ -210,17 +211,24 @@ class CommandResult:
         return f"CommandResult({self.out!r}, exit_code={self.exit_code}, tables={sorted(self.tables)})"
 
 
-# The keys of the file formats that hold a path resolved against the file's folder
-# (docs/sweeps.md, docs/tuning.md): in a dict they are taken relative to the working directory.
-_PATH_KEYS = ("base", "fragment", "sweep")
-
-
 def _absolute_paths(j):
-    if isinstance(j, dict):
-        return {k: (os.path.abspath(v) if k in _PATH_KEYS and isinstance(v, str) and not os.path.isabs(v)
-                    else _absolute_paths(v)) for k, v in j.items()}
-    if isinstance(j, list):
-        return [_absolute_paths(v) for v in j]
+    """The file references of a sweep, tune or suite file made absolute (the spec is written to a
+    temporary folder): the top-level `base`, `train.sweep` and `test.sweep`, every
+    `tasks[i].base`. Nothing else is touched: a controller key named `base` is a value."""
+    if not isinstance(j, dict):
+        return j
+    j = copy.deepcopy(j)
+
+    def fix(d, key):
+        if isinstance(d, dict) and isinstance(d.get(key), str) and not os.path.isabs(d[key]):
+            d[key] = os.path.abspath(d[key])
+
+    fix(j, "base")
+    for part in ("train", "test"):
+        fix(j.get(part), "sweep")
+    if isinstance(j.get("tasks"), list):
+        for t in j["tasks"]:
+            fix(t, "base")
     return j
 
 
