@@ -101,6 +101,13 @@ TEST(ResultKind, EachCommandsFolderIsRecognisedByItsFiles) {
   for (ResultKind other : {ResultKind::tune, ResultKind::benchmark, ResultKind::simulate, ResultKind::reproduction})
     EXPECT_NE(test::error_of([&] { refuse_other_results(mc, other); }).find("unfinished results of `usvbench montecarlo`"),
               std::string::npos);
+  // The retired compare's folders take no other command's results (they were accepted once it was gone).
+  for (const char* mark : {"compare.json", "compare.pending"}) {
+    const std::string old = folder(std::string("old_") + mark, {mark, "heldout/"});
+    for (ResultKind any : {ResultKind::simulate, ResultKind::benchmark, ResultKind::montecarlo})
+      EXPECT_NE(test::error_of([&] { refuse_other_results(old, any); }).find("results of `usvbench compare` (retired)"),
+                std::string::npos);
+  }
   fs::remove_all(root);
 }
 

@@ -67,6 +67,10 @@ ResultKind detect_result_kind(const std::string& dir) {
 }
 
 void refuse_other_results(const std::string& dir, ResultKind mine) {
+  // The retired compare's folders (compare.json, or compare.pending of an unfinished one).
+  if (has(dir, "compare.json") || has(dir, "compare.pending"))
+    throw InputError("--out: " + dir + " holds the results of `usvbench compare` (retired); choose another folder "
+                     "(they would be mixed and partly overwritten)");
   const auto k = claimed_result_kind(dir);
   if (k && k->kind != mine)
     throw InputError("--out: " + dir + " holds the " + (k->finished ? "" : "unfinished ") + "results of `usvbench " +
