@@ -35,11 +35,7 @@ class BenchmarkCommand : public Command {
     usv::Suite suite = usv::load_suite(file, o);
     // The bytes of every loaded plug-in (load order) are part of the resolved suite, so of the
     // --resume fingerprint: a rebuilt plug-in does not replay the old one's results.
-    if (!loaded_plugins().empty()) {
-      usv::json digests = usv::json::array();
-      for (const auto& p : loaded_plugins()) digests.push_back(p.digest);
-      suite.source["plugins"] = digests;
-    }
+    if (!loaded_plugins().empty()) suite.source["plugins"] = plugin_digests();
     usv::check_design(suite, opt.force);  // before anything is written: exit 2 naming the keys
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();

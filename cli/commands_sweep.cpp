@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/plugins.hpp"
 #include "core/interrupt.hpp"
 #include "core/io.hpp"
 #include "core/json_file.hpp"
@@ -41,6 +42,7 @@ class MonteCarloCommand : public Command {
     if (given("--shard")) parse_shard();
     opt.figures = !no_figures;
     opt.progress = usv::progress_wanted();
+    opt.plugins = plugin_digests();
     check_same_setup(*this, opt.threads, {sweep_file},
                      {{"the resolved sweep (with the files it names)", digest(usv::load_sweep(sweep_file).source.dump())}});
     // Under usvbench-mpi only the writer rank holds the folder.

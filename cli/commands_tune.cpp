@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/plugins.hpp"
 #include "core/io.hpp"
 #include "core/params.hpp"
 #include "experiments/io/output_lock.hpp"
@@ -44,6 +45,8 @@ class TuneCommand : public Command {
 
   int run() override {
     usv::TuneSpec spec = usv::load_tune(file, sets);
+    // The loaded plug-ins' bytes are part of the journal's fingerprint (--resume).
+    if (!loaded_plugins().empty()) spec.source["plugins"] = plugin_digests();
     if (budget > 0) spec.optimizer.budget = budget;
     if (!seed.empty()) spec.optimizer.seed = usv::parse_seed(seed, "--seed");
     opt.figures = !no_figures;

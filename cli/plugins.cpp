@@ -179,6 +179,12 @@ void load_plugin(const std::string& path) {
 
 const std::vector<LoadedPlugin>& loaded_plugins() { return plugins(); }
 
+json plugin_digests() {
+  json d = json::array();
+  for (const auto& p : plugins()) d.push_back(p.digest);
+  return d;
+}
+
 bool loaded_before(const std::string& path, std::size_t first_n) {
   const auto& p = plugins();
   for (std::size_t i = 0; i < first_n && i < p.size(); ++i) {

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/params.hpp"
+
 namespace usv::cli {
 
 struct LoadedPlugin {
@@ -22,6 +24,10 @@ void load_plugin(const std::string& path);
 
 // The plug-ins loaded so far, in loading order.
 const std::vector<LoadedPlugin>& loaded_plugins();
+
+// The digests of the loaded plug-ins in loading order (a JSON array, empty without any): part
+// of what a --resume of benchmark, tune and montecarlo must find unchanged.
+json plugin_digests();
 
 // Whether one of the first `first_n` loaded plug-ins is the file at `path`; an
 // InputError when it is but the file's bytes have changed since.

@@ -81,7 +81,7 @@ DoneSet read_done(const std::string& path, const Sweep& s, const Shard& shard) {
   return done;
 }
 
-DoneSet open_journal(const std::string& out, const Sweep& s, const Shard& shard, bool resume) {
+DoneSet open_journal(const std::string& out, const Sweep& s, const Shard& shard, bool resume, const json& plugins) {
   shard.validate();
   const std::string journal = out + "/" + kJournalFile;
   const TaskSpace ts = task_space(s, shard);
@@ -96,12 +96,18 @@ DoneSet open_journal(const std::string& out, const Sweep& s, const Shard& shard,
     const json stored = load_json_file(out + "/shard.json");
     if (stored != shard.to_json())
       throw InputError(out + "/shard.json: stored shard " + stored.dump() + " differs from --shard");
+    // A plug-in rebuilt since would mix its runs with the old file's: its bytes must match.
+    const json ran_with = fs::exists(out + "/plugins.json") ? load_json_file(out + "/plugins.json") : json::array();
+    if (ran_with != plugins)
+      throw InputError("--resume: " + out + " was run with the plug-ins " + ran_with.dump() + " (file digests), not " +
+                       plugins.dump() + "; cannot resume (a plug-in file has changed, or another one is loaded)");
     js = mark_done(journal, s, ts, done);
   }
   fs::create_directories(out);
   try {
     write_file_atomic(out + "/sweep.json", s.source.dump(2) + "\n");
     write_file_atomic(out + "/shard.json", shard.to_json().dump() + "\n");
+    if (!plugins.empty()) write_file_atomic(out + "/plugins.json", plugins.dump() + "\n");
     // The journal holds exactly the complete rows: a new one its header; an
     // interrupted one loses its torn last line (cut off in place, not copied).
     if (!js.exists || js.complete == 0) {
@@ -114,7 +120,7 @@ DoneSet open_journal(const std::string& out, const Sweep& s, const Shard& shard,
     // is then no unfinished montecarlo, and the lock removes it if it made it.
     if (!js.exists) {
       std::error_code ec;
-      for (const char* f : {"sweep.json", "shard.json", kJournalFile}) fs::remove(out + "/" + f, ec);
+      for (const char* f : {"sweep.json", "shard.json", "plugins.json", kJournalFile}) fs::remove(out + "/" + f, ec);
     }
     throw;
   }

@@ -120,7 +120,8 @@ class DoneSet {
 // and shard must match; writes sweep.json, shard.json and a journal holding
 // exactly the complete rows (a torn last line is cut off), and returns the
 // tasks those rows complete. A row of a run outside the shard is an InputError.
-DoneSet open_journal(const std::string& out, const Sweep& s, const Shard& shard, bool resume);
+DoneSet open_journal(const std::string& out, const Sweep& s, const Shard& shard, bool resume,
+                     const json& plugins = json::array());
 // The tasks completed by an existing journal (ranks that do not write); a missing file: none.
 DoneSet read_done(const std::string& path, const Sweep& s, const Shard& shard);
 

@@ -117,7 +117,7 @@ MonteCarloResult montecarlo(const MonteCarloOptions& opt) {
   // What is done is a bitmap; the tasks to run are numbered from it (no list).
   TaskDistributor& dist = task_distributor(opt.threads);
   DoneSet done;
-  if (dist.is_writer()) done = open_journal(opt.out, s, shard, opt.resume);
+  if (dist.is_writer()) done = open_journal(opt.out, s, shard, opt.resume, opt.plugins);
   dist.barrier();
   if (!dist.is_writer()) done = read_done(opt.out + "/" + kJournalFile, s, shard);
   // The writer appends only after every rank has read the journal: a rank that

@@ -27,6 +27,7 @@ struct MonteCarloOptions {
   bool figures = true;
   bool force = false;     // skip the size check of kept trajectories (check_kept_size)
   long max_tasks = -1;    // stop after this many new tasks (simulates an interruption; tests)
+  json plugins = json::array();  // digests of the loaded plug-ins (cli): kept in plugins.json, checked on --resume
 };
 
 struct MonteCarloResult {

@@ -144,7 +144,8 @@ JournalContents read_tune_journal(const std::string& path, const TuneSpec& s, co
   if (!std::getline(in, l1) || !std::getline(in, l2)) return j;  // no complete head: start afresh
   const std::string want = "# usvbench tune journal " + fingerprint + " normalisers ";
   if (l1.rfind(want, 0) != 0)
-    throw InputError("--resume: " + path + " was written by a different tune setup (fingerprint differs)");
+    throw InputError("--resume: " + path + " was written by a different tune setup (fingerprint differs: the tune file, "
+                     "its overrides, the optimizer settings or a loaded plug-in file)");
   if (l2 != header_line(s)) throw InputError("--resume: " + path + " has other columns than this tune setup");
   std::stringstream ns(l1.substr(want.size()));
   std::string tok;

@@ -1,0 +1,78 @@
+// --resume of montecarlo and tune with a plug-in rebuilt since the run started: the
+// plug-in files' digests are part of what the resume must find unchanged, as for
+// benchmark (benchmark_defects_test.cpp). Before, both resumed with exit 0 and mixed
+// the old file's rows with the new file's.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/json_file.hpp"
+#include "temp_dir_test.hpp"
+#include "test_paths.hpp"
+#include "test_util.hpp"
+
+namespace usv {
+namespace {
+
+namespace fs = std::filesystem;
+
+json los_scenario() {
+  json s = load_json_file(test::source_path("scenarios/paper_straight.json"));
+  s["simulation"]["t_final"] = 2;
+  s["controller"] = {{"type", "los_pid"}};
+  return s;
+}
+
+class ResumePlugin : public test::TempDirTest {
+ protected:
+  // Runs args, then args + --resume (same file: resumes), then, after one byte is appended
+  // to the plug-in, args + --resume again: refused, naming the plug-ins.
+  void expect_rebuilt_plugin_refused(const fs::path& so, std::vector<std::string> args, const char* first_note) {
+    const auto first = run_cli(args);
+    ASSERT_TRUE(first.exit_code == 0 || first.exit_code == 4) << first_note << ": " << first.err;
+    args.push_back("--resume");
+    const auto same = run_cli(args);  // tune's --stop-after counts all evaluations: it may stop again
+    EXPECT_TRUE(same.exit_code == 0 || same.exit_code == 4) << same.err;
+    std::ofstream(so, std::ios::app) << 'x';
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("plug-in"), std::string::npos) << r.err;
+  }
+};
+
+TEST_F(ResumePlugin, MontecarloRefusesAPluginRebuiltSinceTheRunStarted) {
+  const fs::path so = root_ / "p.so", sweep = root_ / "sweep.json", out = root_ / "mc";
+  fs::copy_file(std::string(test::plugin_dir()) + "/liblos_pid_plugin.so", so);
+  const json sw = {{"base", los_scenario()}, {"runs", 4}, {"seed", 1},
+                   {"configurations", json::array({json{{"name", "los"}}})},
+                   {"variables", json::array({json{{"key", "initial.eta.0"}, {"distribution", "uniform"},
+                                                   {"low", -70}, {"high", -30}}})}};
+  std::ofstream(sweep) << sw.dump();
+  expect_rebuilt_plugin_refused(so,
+                                {"--plugin", so.string(), "montecarlo", sweep.string(), "--out", out.string(),
+                                 "--no-figures", "--threads", "1", "--stop-after", "2"},
+                                "stopped after 2 runs");
+  EXPECT_EQ(load_json_file((out / "plugins.json").string()).size(), 1u);
+}
+
+TEST_F(ResumePlugin, TuneRefusesAPluginRebuiltSinceTheRunStarted) {
+  const fs::path so = root_ / "p.so", tune = root_ / "tune.json", out = root_ / "tune";
+  fs::copy_file(std::string(test::plugin_dir()) + "/liblos_pid_plugin.so", so);
+  const json t = {{"base", los_scenario()},
+                  {"parameters", {{{"key", "controller.kp_u"}, {"low", 0.1}, {"high", 2}}}},
+                  {"objective", {{"terms", {{{"metric", "itae"}, {"weight", 1.0}}}}}},
+                  {"train", {{"scenarios", {{{"label", "a"}, {"set", {{"initial.eta.0", -40}}}}}}}},
+                  {"test", {{"scenarios", {{{"label", "b"}, {"set", {{"initial.eta.0", -45}}}}}}}},
+                  {"optimizer", {{"budget", 4}, {"seed", 1}}}};
+  std::ofstream(tune) << t.dump();
+  expect_rebuilt_plugin_refused(so,
+                                {"--plugin", so.string(), "tune", tune.string(), "--out", out.string(),
+                                 "--no-figures", "--threads", "1", "--stop-after", "2"},
+                                "stopped after 2 evaluations");
+}
+
+}  // namespace
+}  // namespace usv
