@@ -5,6 +5,7 @@
 // documented defaults and only the virtual law that every controller shares
 // (k1, k2, D, eq38_cross_gains). The controller's fixed keys come last.
 #include "experiments/benchmark/suite.hpp"
+#include "experiments/sim/scenario.hpp"
 
 namespace usv {
 
@@ -32,4 +33,27 @@ json task_controller_section(const std::string& type, const json& fixed, const j
   return out;
 }
 
+namespace benchmark_detail {
+
+// The velocity-error metrics read the channels ue and ve: for a controller that does not
+// declare them they are undefined, and an objective term or constraint on one would score
+// every draw as censored, judging the controller on a metric it does not have.
+void check_metrics_defined(const Suite& s, std::size_t c, const Controller& ctl) {
+  if (channel_use(ctl).ue >= 0) return;
+  const auto needs_velocity = [](Metric m) {
+    return m == Metric::iae_ue || m == Metric::iae_ve || m == Metric::settling_time_velocity;
+  };
+  const TuneSpec& t = s.controllers[c].tune[0];
+  for (const auto& term : t.terms)
+    if (needs_velocity(term.metric))
+      throw InputError("objective: the term on " + std::string(metric_name(term.metric)) + " is undefined for controller " +
+                       s.controllers[c].name + " (it declares no ue and ve diagnostic channels): every draw would score "
+                       "as censored; use metrics every controller has");
+  for (const auto& k : t.constraints)
+    if (needs_velocity(k.metric))
+      throw InputError("objective: the constraint on " + std::string(metric_name(k.metric)) + " is undefined for "
+                       "controller " + s.controllers[c].name + " (it declares no ue and ve diagnostic channels)");
+}
+
+}  // namespace benchmark_detail
 }  // namespace usv

@@ -265,11 +265,10 @@ Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOve
           throw_if_interrupted();  // a large suite's set-up stops promptly on SIGINT / SIGTERM
           try {
             const json spec = controller_scenario(s, c, t, (*set)[d].scenario, &x);
-            if (c == 0) {
-              build_scenario(spec);
-            } else if (std::string key = controller_key(spec); !built[c].count(key)) {
-              build_scenario(spec);
-              built[c].insert(std::move(key));
+            if (c == 0 || !built[c].count(controller_key(spec))) {
+              const Scenario sc = build_scenario(spec);
+              if (c != 0) built[c].insert(controller_key(spec));
+              if (t == 0 && d == 0 && set == &s.tasks[t].train) check_metrics_defined(s, c, *sc.controller);
             }
           } catch (const InputError& err) {
             throw InputError("tasks." + std::to_string(t) + ".variables: " + (set == &s.tasks[t].train ? "training" : "held-out") +

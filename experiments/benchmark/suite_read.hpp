@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "controllers/controller.hpp"
 #include "experiments/benchmark/suite.hpp"
 
 namespace usv {
@@ -24,6 +25,10 @@ std::string draw_identity(const RunDraw& d);
 // No held-out draw of any task is the run (or has the seed) of a training draw
 // of any task, and no two held-out draws of one task are the same run.
 void check_disjoint(const std::vector<SuiteTask>& tasks);
+
+// Refuses an objective term or constraint on a metric controller c cannot have (the velocity
+// errors of a controller without ue and ve channels), naming the metric and the controller.
+void check_metrics_defined(const Suite& s, std::size_t c, const Controller& ctl);
 
 }  // namespace benchmark_detail
 }  // namespace usv

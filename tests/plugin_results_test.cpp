@@ -1,4 +1,5 @@
-// --resume of montecarlo and tune with a plug-in rebuilt since the run started: the
+// Results that depend on a plug-in. --resume of montecarlo and tune with a plug-in
+// rebuilt since the run started: the
 // plug-in files' digests are part of what the resume must find unchanged, as for
 // benchmark (benchmark_defects_test.cpp). Before, both resumed with exit 0 and mixed
 // the old file's rows with the new file's.
@@ -26,7 +27,7 @@ json los_scenario() {
   return s;
 }
 
-class ResumePlugin : public test::TempDirTest {
+class PluginResults : public test::TempDirTest {
  protected:
   // Runs args, then args + --resume (same file: resumes), then, after one byte is appended
   // to the plug-in, args + --resume again: refused, naming the plug-ins.
@@ -43,7 +44,7 @@ class ResumePlugin : public test::TempDirTest {
   }
 };
 
-TEST_F(ResumePlugin, MontecarloRefusesAPluginRebuiltSinceTheRunStarted) {
+TEST_F(PluginResults, MontecarloRefusesAPluginRebuiltSinceTheRunStarted) {
   const fs::path so = root_ / "p.so", sweep = root_ / "sweep.json", out = root_ / "mc";
   fs::copy_file(std::string(test::plugin_dir()) + "/liblos_pid_plugin.so", so);
   const json sw = {{"base", los_scenario()}, {"runs", 4}, {"seed", 1},
@@ -58,7 +59,7 @@ TEST_F(ResumePlugin, MontecarloRefusesAPluginRebuiltSinceTheRunStarted) {
   EXPECT_EQ(load_json_file((out / "plugins.json").string()).size(), 1u);
 }
 
-TEST_F(ResumePlugin, TuneRefusesAPluginRebuiltSinceTheRunStarted) {
+TEST_F(PluginResults, TuneRefusesAPluginRebuiltSinceTheRunStarted) {
   const fs::path so = root_ / "p.so", tune = root_ / "tune.json", out = root_ / "tune";
   fs::copy_file(std::string(test::plugin_dir()) + "/liblos_pid_plugin.so", so);
   const json t = {{"base", los_scenario()},
@@ -72,6 +73,30 @@ TEST_F(ResumePlugin, TuneRefusesAPluginRebuiltSinceTheRunStarted) {
                                 {"--plugin", so.string(), "tune", tune.string(), "--out", out.string(),
                                  "--no-figures", "--threads", "1", "--stop-after", "2"},
                                 "stopped after 2 evaluations");
+}
+
+}  // namespace
+}  // namespace usv
+
+namespace usv {
+namespace {
+
+// An objective on a velocity error, with a controller that declares no ue/ve channels
+// (los_pid): refused before any run, naming the metric and the controller. Before, its
+// every draw scored as censored (w x 10) and the verdict came from a metric it lacks.
+TEST_F(PluginResults, ABenchmarkObjectiveOnAMetricAControllerLacksIsRefused) {
+  const fs::path suite = root_ / "suite.json", out = root_ / "bench";
+  json j = load_json_file(test::source_path("suites/straight.json"));
+  j["tasks"][0]["base"] = test::source_path("scenarios/paper_straight.json");
+  j["controllers"] = {j["controllers"][0], {{"name", "pid"}, {"type", "los_pid"},
+                                            {"parameters", {{{"key", "controller.kp_u"}, {"low", 0.1}, {"high", 2}}}}}};
+  j["objective"]["terms"].push_back({{"metric", "iae_ue"}, {"weight", 1.0}});
+  std::ofstream(suite) << j.dump();
+  const auto r = run_cli({"--plugin", std::string(test::plugin_dir()) + "/liblos_pid_plugin.so", "benchmark",
+                          suite.string(), "--out", out.string(), "--no-figures"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("the term on iae_ue is undefined for controller pid"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
