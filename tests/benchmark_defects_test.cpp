@@ -89,6 +89,14 @@ TEST(BenchmarkHeldOut, ExactlyTheRandomSectionsConsumeTheSeed) {
   EXPECT_TRUE(seed_consumed(with("disturbance", {{"type", "gauss_markov"}})));
   EXPECT_TRUE(seed_consumed(with("disturbance", {{"type", "random_sinusoids"}})));
   EXPECT_TRUE(seed_consumed(with("disturbance", {{"type", "wave_spectrum"}})));
+  // Random families that draw nothing: no sigma, no terms (they ran as identical copies).
+  EXPECT_FALSE(seed_consumed(with("disturbance", {{"type", "gauss_markov"}, {"sigma", {0, 0, 0}}})));
+  EXPECT_TRUE(seed_consumed(with("disturbance", {{"type", "gauss_markov"}, {"sigma", {0, 1e3, 0}}})));
+  json none_drawn = {{"type", "random_sinusoids"}};
+  for (const char* ch : {"tau_du", "tau_dv", "tau_dr"}) none_drawn[ch] = {{"count", 0}};
+  EXPECT_FALSE(seed_consumed(with("disturbance", none_drawn)));
+  none_drawn["tau_dv"]["count"] = 2;
+  EXPECT_TRUE(seed_consumed(with("disturbance", none_drawn)));
   EXPECT_FALSE(seed_consumed(with("current", {{"type", "constant"}, {"speed", 0.5}})));
   EXPECT_TRUE(seed_consumed(with("current", {{"type", "gauss_markov"}})));
   EXPECT_FALSE(seed_consumed(with("current", {{"type", "gauss_markov"}, {"speed_std", 0}, {"direction_std", 0}})));

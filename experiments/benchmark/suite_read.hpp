@@ -16,7 +16,8 @@ void check_name(const std::string& name, const std::string& path, const char* wh
 SuiteTask read_task(const json& e, std::size_t i, const json& shared_vars, const std::string& base_dir,
                     const SuiteProfile& prof, std::uint64_t seed);
 // Whether a run of this resolved scenario depends on simulation.seed: a random
-// disturbance (every type but none and sinusoids, plug-in types included), a
+// disturbance that draws (every type but none and sinusoids, plug-in types included;
+// not gauss_markov with sigma 0 nor random_sinusoids with no terms), a
 // Gauss-Markov current with a positive spread, or sensor noise. Nothing else
 // reads the seed (controllers, observers and references get no seed).
 bool seed_consumed(const json& scenario);

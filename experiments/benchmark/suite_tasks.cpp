@@ -14,6 +14,7 @@
 #include "core/interrupt.hpp"
 #include "core/json_file.hpp"
 #include "core/random.hpp"
+#include "disturbances/sinusoids.hpp"
 #include "experiments/benchmark/internal.hpp"
 #include "experiments/benchmark/suite_read.hpp"
 #include "experiments/sim/scenario.hpp"
@@ -129,9 +130,36 @@ SuiteTask read_task(const json& e, std::size_t i, const json& shared_vars, const
   return t;
 }
 
+namespace {
+
+// Whether a random disturbance family draws anything: gauss_markov with sigma 0 in every
+// channel, or random_sinusoids with no term in any channel, is the same signal for every
+// seed. An absent key (the family's default) counts as drawing.
+bool disturbance_draws(const json& scenario, const std::string& type) {
+  if (type == "gauss_markov") {
+    const json* sigma = json_at(scenario, "disturbance.sigma");
+    if (!sigma || !sigma->is_array()) return true;
+    for (const auto& v : *sigma)
+      if (!v.is_number() || v.get<double>() != 0) return true;
+    return false;
+  }
+  if (type == "random_sinusoids") {
+    for (const char* ch : kSinusoidChannels) {
+      const json* n = json_at(scenario, std::string("disturbance.") + ch + ".count");
+      if (!n || !n->is_number() || n->get<double>() != 0) return true;
+    }
+    return false;
+  }
+  return true;  // wave_spectrum (random phases) and plug-in types
+}
+
+}  // namespace
+
 bool seed_consumed(const json& scenario) {
   const json* d = json_at(scenario, "disturbance.type");
-  if (d && d->is_string() && d->get<std::string>() != "none" && d->get<std::string>() != "sinusoids") return true;
+  if (d && d->is_string() && d->get<std::string>() != "none" && d->get<std::string>() != "sinusoids" &&
+      disturbance_draws(scenario, d->get<std::string>()))
+    return true;
   const json* c = json_at(scenario, "current.type");
   if (c && c->is_string() && c->get<std::string>() == "gauss_markov")
     for (const char* k : {"current.speed_std", "current.direction_std"})
