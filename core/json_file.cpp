@@ -217,7 +217,7 @@ json load_json_file(const std::string& path) {
   // O_NONBLOCK: opening a FIFO must not wait for a writer; anything but a regular
   // file (FIFO, folder, device) is refused before a byte is read.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw InputError(path + ": cannot open scenario file (" + std::strerror(errno) + ")");
+  if (fd < 0) throw InputError(path + ": cannot open this JSON file (" + std::strerror(errno) + ")");
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     const bool fifo = S_ISFIFO(st.st_mode), dir = S_ISDIR(st.st_mode);
@@ -231,7 +231,7 @@ json load_json_file(const std::string& path) {
   if (!f) {
     const int err = errno;
     ::close(fd);
-    throw InputError(path + ": cannot open scenario file (" + std::strerror(err) + ")");
+    throw InputError(path + ": cannot open this JSON file (" + std::strerror(err) + ")");
   }
   std::string text;
   char buf[65536];
