@@ -1,8 +1,8 @@
 // Results that depend on a plug-in. --resume of montecarlo and tune with a plug-in
-// rebuilt since the run started: the
-// plug-in files' digests are part of what the resume must find unchanged, as for
-// benchmark (benchmark_defects_test.cpp). Before, both resumed with exit 0 and mixed
-// the old file's rows with the new file's.
+// rebuilt since the run started: the plug-in files' digests are part of what the
+// resume must find unchanged, as for benchmark (benchmark_defects_test.cpp); before,
+// both resumed with exit 0 and mixed the old file's rows with the new file's. And a
+// benchmark objective on a metric a plug-in controller does not have.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -95,7 +95,8 @@ TEST_F(PluginResults, ABenchmarkObjectiveOnAMetricAControllerLacksIsRefused) {
   const auto r = run_cli({"--plugin", std::string(test::plugin_dir()) + "/liblos_pid_plugin.so", "benchmark",
                           suite.string(), "--out", out.string(), "--no-figures"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("the term on iae_ue is undefined for controller pid"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error: objective: the term on iae_ue is undefined for controller pid"), std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
 

@@ -4,6 +4,7 @@
 // box on every task; errors name the key in the suite file.
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "core/interrupt.hpp"
@@ -263,17 +264,15 @@ Suite suite_from_json(const json& j, const std::string& base_dir, const SuiteOve
       for (const auto* set : {&s.tasks[t].train, &s.tasks[t].heldout})
         for (std::size_t d = 0; d < set->size(); ++d) {
           throw_if_interrupted();  // a large suite's set-up stops promptly on SIGINT / SIGTERM
+          std::optional<Scenario> sc;
           try {
             const json spec = controller_scenario(s, c, t, (*set)[d].scenario, &x);
-            if (c == 0 || !built[c].count(controller_key(spec))) {
-              const Scenario sc = build_scenario(spec);
-              if (c != 0) built[c].insert(controller_key(spec));
-              if (t == 0 && d == 0 && set == &s.tasks[t].train) check_metrics_defined(s, c, *sc.controller);
-            }
+            if (c == 0 || built[c].insert(controller_key(spec)).second) sc.emplace(build_scenario(spec));
           } catch (const InputError& err) {
             throw InputError("tasks." + std::to_string(t) + ".variables: " + (set == &s.tasks[t].train ? "training" : "held-out") +
                              " draw " + std::to_string(d) + " under controller " + s.controllers[c].name + ": " + err.what());
           }
+          if (sc && t == 0 && d == 0 && set == &s.tasks[t].train) check_metrics_defined(s, c, *sc->controller);
         }
     }
 
