@@ -88,39 +88,76 @@ if(USVBENCH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-file(GLOB USV_LIB_SOURCES CONFIGURE_DEPENDS
-  core/*.cpp plants/*.cpp references/*.cpp disturbances/*.cpp controllers/*.cpp
-  observers/*.cpp integrators/*.cpp analysis/*.cpp
-  experiments/io/*.cpp experiments/exec/*.cpp experiments/sim/*.cpp experiments/run/*.cpp
+# The library is compiled in two parts.
+# - Hot: the code of the closed loop, run once per derivative or per integration step (the
+#   plug-in folders, experiments/sim, the metrics' accumulation, the trajectory recorder).
+#   The build type's flags (-O3 in Release), one translation unit per source.
+# - Cold: everything around the runs (parameters, I/O, sweeps, Monte Carlo, tuning,
+#   statistics, the reproduction and the benchmark suite), where the compiler's time goes to
+#   nlohmann-json's templates. USVBENCH_COLD_OPT (-Og, GCC's level for fast compilation with
+#   the cheap optimisations) outside Debug builds: the usvbench target builds in about half the
+#   compiler time. The results are the same bits: no level changes floating-point semantics
+#   without -ffast-math, and the reproduction's and the quick benchmark's files are
+#   byte-identical. docs/performance.md, "Set-up and build time", has the measurements.
+set(USVBENCH_COLD_OPT "-Og" CACHE STRING
+    "Optimisation flags of the code outside the closed loop (empty: the build type's)")
+set(USV_COLD_FLAGS $<$<NOT:$<CONFIG:Debug>>:${USVBENCH_COLD_OPT}>)
+file(GLOB USV_HOT_SOURCES CONFIGURE_DEPENDS
+  plants/*.cpp references/*.cpp disturbances/*.cpp controllers/*.cpp observers/*.cpp
+  integrators/*.cpp experiments/sim/*.cpp)
+list(APPEND USV_HOT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/analysis/metrics.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/experiments/run/recorder.cpp)
+# The set-up code among them: reading a scenario and resolving its controller and reference.
+# (The observer, disturbance and integrator registries stay hot: they construct the classes
+# defined in headers alone, ideal/none observers, no disturbance, the steppers, so those
+# classes' code is compiled there.)
+set(USV_SETUP_SOURCES controllers/registry.cpp references/registry.cpp experiments/sim/scenario.cpp
+    experiments/sim/channel_use.cpp)
+list(TRANSFORM USV_SETUP_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+list(REMOVE_ITEM USV_HOT_SOURCES ${USV_SETUP_SOURCES})
+file(GLOB USV_COLD_SOURCES CONFIGURE_DEPENDS
+  core/*.cpp analysis/*.cpp experiments/io/*.cpp experiments/exec/*.cpp experiments/run/*.cpp
   experiments/sweep/*.cpp experiments/montecarlo/*.cpp experiments/tune/*.cpp
   experiments/reproduce/*.cpp experiments/benchmark/*.cpp)
-add_library(usvbench_core STATIC ${USV_LIB_SOURCES})
+list(REMOVE_ITEM USV_COLD_SOURCES ${USV_HOT_SOURCES})
+list(APPEND USV_COLD_SOURCES ${USV_SETUP_SOURCES})
+
+# Precompiled headers: nlohmann-json (every source includes it through core/params.hpp)
+# and Eigen (core/types.hpp) are most of each translation unit's parsing; parsed once per
+# target instead of once per source. A GCC precompiled header carries the optimisation level
+# it was built with into every unit that uses it, so the hot and the cold part each build
+# their own. With ccache, set CCACHE_SLOPPINESS=pch_defines,time_macros so that it caches
+# these builds too.
+set(USV_PCH_HEADERS <nlohmann/json.hpp> <Eigen/Core> <algorithm> <cmath> <cstdio> <filesystem> <functional>
+    <map> <memory> <optional> <stdexcept> <string> <vector>)
+
+add_library(usvbench_cold OBJECT ${USV_COLD_SOURCES})
+target_include_directories(usvbench_cold PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(usvbench_cold PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                      NLopt::nlopt OpenMP::OpenMP_CXX)
+target_compile_options(usvbench_cold PRIVATE ${USV_WARNINGS} ${USV_COLD_FLAGS})
+target_compile_definitions(usvbench_cold PUBLIC USVBENCH_PYTHON="/usr/bin/python3")
+
+add_library(usvbench_core STATIC ${USV_HOT_SOURCES} $<TARGET_OBJECTS:usvbench_cold>)
 target_include_directories(usvbench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(usvbench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                       NLopt::nlopt OpenMP::OpenMP_CXX)
 target_compile_options(usvbench_core PRIVATE ${USV_WARNINGS})
 target_compile_definitions(usvbench_core PUBLIC USVBENCH_PYTHON="/usr/bin/python3")
-
-# Precompiled headers: nlohmann-json (every source includes it through core/params.hpp),
-# Eigen (core/types.hpp) and CLI11 (cli/) are most of each translation unit's compile
-# time; parsed once per target instead of once per source, they cut the CPU time of a
-# clean build by about a quarter (docs/performance.md, "Set-up and build time"). With ccache, set
-# CCACHE_SLOPPINESS=pch_defines,time_macros so that it caches these builds too.
-set(USV_PCH_HEADERS <nlohmann/json.hpp> <Eigen/Core> <algorithm> <cmath> <cstdio> <filesystem> <functional>
-    <map> <memory> <optional> <stdexcept> <string> <vector>)
 if(USVBENCH_PCH)
   target_precompile_headers(usvbench_core PRIVATE ${USV_PCH_HEADERS})
+  target_precompile_headers(usvbench_cold PRIVATE ${USV_PCH_HEADERS})
 endif()
 
 # Recorded closed-loop states and the computational claim C10 (benchmarks/bench_states.*,
 # bench_claim.*, bench_instructions.*) need no benchmark library: a library of their own,
-# which the benchmark family and the tests both link in every configuration.
+# which the benchmark family and the tests both link in every configuration. Cold code.
 add_library(usvbench_bench_states STATIC benchmarks/bench_states.cpp benchmarks/bench_claim.cpp
             benchmarks/bench_instructions.cpp)
 target_link_libraries(usvbench_bench_states PUBLIC usvbench_core)
-target_compile_options(usvbench_bench_states PRIVATE ${USV_WARNINGS})
+target_compile_options(usvbench_bench_states PRIVATE ${USV_WARNINGS} ${USV_COLD_FLAGS})
 if(USVBENCH_PCH)
-  target_precompile_headers(usvbench_bench_states REUSE_FROM usvbench_core)
+  target_precompile_headers(usvbench_bench_states REUSE_FROM usvbench_cold)
 endif()
 
 # The command line: library usvbench_cli (cli/entry.cpp: usv::cli::run, dispatch,
@@ -130,11 +167,9 @@ file(GLOB USV_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 list(REMOVE_ITEM USV_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(usvbench_cli STATIC ${USV_CLI_SOURCES})
 target_link_libraries(usvbench_cli PUBLIC usvbench_core PRIVATE CLI11::CLI11)
-target_compile_options(usvbench_cli PRIVATE ${USV_WARNINGS})
-if(USVBENCH_PCH AND NOT USVBENCH_UNITY)
-  # With USVBENCH_UNITY the library is one translation unit: a header precompiled
-  # for it alone would be parsed once anyway, and cost its own 8 s first.
-  target_precompile_headers(usvbench_cli PRIVATE ${USV_PCH_HEADERS} <CLI/CLI.hpp>)
+target_compile_options(usvbench_cli PRIVATE ${USV_WARNINGS} ${USV_COLD_FLAGS})
+if(USVBENCH_PCH)
+  target_precompile_headers(usvbench_cli REUSE_FROM usvbench_cold)
 endif()
 if(USVBENCH_BUILD_BENCHMARKS)
   # `usvbench bench` runs the benchmark family in-process (benchmarks/bench_runner.*).
@@ -178,12 +213,10 @@ endif()
 if(USVBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-  if(USVBENCH_PCH AND CMAKE_POSITION_INDEPENDENT_CODE)
-    # The libraries' header was built for -fPIC (the Python module), an executable is -fPIE:
-    # the tests build their own.
-    target_precompile_headers(usvbench_tests PRIVATE ${USV_PCH_HEADERS})
-  elseif(USVBENCH_PCH)
-    target_precompile_headers(usvbench_tests REUSE_FROM usvbench_core)
+  if(USVBENCH_PCH)
+    # The tests' own header, with GoogleTest's (1.4 s of each of the 90 test sources); it is
+    # also the one that fits an executable's -fPIE when the libraries are -fPIC (Python module).
+    target_precompile_headers(usvbench_tests PRIVATE ${USV_PCH_HEADERS} <gtest/gtest.h>)
   endif()
 endif()
 if(USVBENCH_BUILD_BENCHMARKS)

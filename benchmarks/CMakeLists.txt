@@ -23,11 +23,18 @@ string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${USV_BT_UPPER}} ${USV_DIR_CO
 string(REPLACE "\"" "\\\"" USV_BENCH_CXX_FLAGS "${USV_BENCH_CXX_FLAGS}")
 configure_file(bench_build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/bench_build_info.hpp @ONLY)
 
-add_library(usvbench_bench STATIC bench_suite.cpp bench_runner.cpp bench_filter.cpp bench_timing.cpp montecarlo_benchmark.cpp)
+# bench_suite.cpp holds the timed loops (the library's hot flags); running, filtering and
+# timing the family and the Monte Carlo benchmark are cold code (USV_COLD_FLAGS).
+add_library(usvbench_bench_cold OBJECT bench_runner.cpp bench_filter.cpp bench_timing.cpp montecarlo_benchmark.cpp)
+target_include_directories(usvbench_bench_cold PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(usvbench_bench_cold PUBLIC usvbench_bench_states benchmark::benchmark)
+target_compile_options(usvbench_bench_cold PRIVATE ${USV_WARNINGS} ${USV_COLD_FLAGS})
+add_library(usvbench_bench STATIC bench_suite.cpp $<TARGET_OBJECTS:usvbench_bench_cold>)
 target_include_directories(usvbench_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(usvbench_bench PUBLIC usvbench_bench_states benchmark::benchmark)
 target_compile_options(usvbench_bench PRIVATE ${USV_WARNINGS})
 if(USVBENCH_PCH)
+  target_precompile_headers(usvbench_bench_cold REUSE_FROM usvbench_cold)
   target_precompile_headers(usvbench_bench REUSE_FROM usvbench_core)
 endif()
 

@@ -5,21 +5,28 @@
 # integrators, experiments/sim) keeps one unit per source: in one unit per folder
 # GCC inlines differently (measured: binn_ntsm + neso 1311 instructions per
 # derivative against 1177, ntsm.exact 2300 against 1467).
-set(USV_UNITY_FOLDERS core analysis experiments/io experiments/exec experiments/run experiments/sweep
-    experiments/montecarlo experiments/tune experiments/reproduce
-    experiments/benchmark cli benchmarks)
-foreach(dir ${USV_UNITY_FOLDERS})
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
-  list(REMOVE_ITEM srcs ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
-  string(MAKE_C_IDENTIFIER "${dir}" group)
-  set_source_files_properties(${srcs} PROPERTIES UNITY_GROUP ${group})
-endforeach()
+# usv_unity_group(NAME FOLDER...): the cold sources of these folders in one unit.
+function(usv_unity_group name)
+  foreach(dir ${ARGN})
+    file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.cpp)
+    list(REMOVE_ITEM srcs ${PROJECT_SOURCE_DIR}/cli/main.cpp)
+    set_source_files_properties(${srcs} DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES UNITY_GROUP ${name})
+  endforeach()
+endfunction()
+usv_unity_group(base core experiments/io experiments/exec experiments/run experiments/sweep)
+usv_unity_group(studies experiments/montecarlo experiments/reproduce)
+usv_unity_group(tune experiments/tune)
+usv_unity_group(benchmark experiments/benchmark)
+usv_unity_group(analysis analysis)
+usv_unity_group(cli cli)
+# The set-up sources of the hot folders (CMakeLists.txt, USV_SETUP_SOURCES): one unit.
+set_source_files_properties(${USV_SETUP_SOURCES} PROPERTIES UNITY_GROUP base)
 # Source properties are per directory: usvbench_bench is defined in benchmarks/.
 if(TARGET usvbench_bench)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)
   set_source_files_properties(${srcs} DIRECTORY benchmarks PROPERTIES UNITY_GROUP benchmarks)
 endif()
-set_target_properties(usvbench_core usvbench_cli usvbench_bench_states PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
-if(TARGET usvbench_bench)
-  set_target_properties(usvbench_bench PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+set_target_properties(usvbench_cold usvbench_cli usvbench_bench_states PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+if(TARGET usvbench_bench_cold)
+  set_target_properties(usvbench_bench_cold PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 endif()

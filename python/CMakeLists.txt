@@ -10,6 +10,9 @@ pybind11_add_module(_usvbench MODULE NO_EXTRAS module.cpp py_controller.cpp arra
                     pursuit_law.cpp py_plugins.cpp)
 target_link_libraries(_usvbench PRIVATE usvbench_cli)
 target_compile_options(_usvbench PRIVATE ${USV_WARNINGS})
+# The bindings, the plug-in loader and the signal handling are cold code (USV_COLD_FLAGS,
+# CMakeLists.txt); the Python controller's adapter, its C++ twin and the recorder keep -O3.
+set_source_files_properties(module.cpp py_plugins.cpp host_signals.cpp PROPERTIES COMPILE_OPTIONS "${USV_COLD_FLAGS}")
 set_target_properties(_usvbench PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${USV_PY_BUILD_DIR}/usvbench)
 
 set(USV_PY_FILES __init__.py _tables.py)

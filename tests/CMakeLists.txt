@@ -3,7 +3,8 @@ file(GLOB USV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.
 # The fuzzing entry points: fuzz_regressions_test.cpp replays fuzz/regressions/ through them.
 add_executable(usvbench_tests ${USV_TEST_SOURCES} test_paths.cpp ${PROJECT_SOURCE_DIR}/fuzz/entry_points.cpp)
 target_link_libraries(usvbench_tests PRIVATE usvbench_bench_states GTest::gtest_main)
-target_compile_options(usvbench_tests PRIVATE ${USV_WARNINGS})
+# Test code is cold code (USV_COLD_FLAGS): the closed loop it runs is the libraries' -O3.
+target_compile_options(usvbench_tests PRIVATE ${USV_WARNINGS} ${USV_COLD_FLAGS})
 # The paths of this tree, for tests/test_paths.cpp alone (test_paths.hpp).
 set(USV_TEST_PATHS USV_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" USV_TEST_BINARY="$<TARGET_FILE:usvbench>")
 add_dependencies(usvbench_tests usvbench)
