@@ -243,13 +243,6 @@ TEST(LayeringRule, QuotedIncludesAreParsed) {
 
 // ---- the tree ----
 
-// Known violations that cannot be fixed yet; each one must still exist (so an
-// entry is removed once it is fixed). None today.
-const std::set<std::string>& pending() {
-  static const std::set<std::string> p = {};
-  return p;
-}
-
 std::vector<std::string> source_files() {
   const fs::path root(USVBENCH_SOURCE_DIR);
   std::vector<std::string> out;
@@ -283,22 +276,13 @@ TEST(Layering, EverySourceFolderIsScanned) {
 
 TEST(Layering, NoFileIncludesAHigherOrSameLevelFolder) {
   const fs::path root(USVBENCH_SOURCE_DIR);
-  std::set<std::string> seen_pending;
   for (const auto& rel : source_files()) {
     std::ifstream in(root / rel, std::ios::binary);
     std::stringstream ss;
     ss << in.rdbuf();
-    for (const auto& v : check_includes(rel, quoted_includes(ss.str()))) {
-      const std::string key = v.file + " -> " + v.include;
-      if (pending().count(key)) {
-        seen_pending.insert(key);
-        continue;
-      }
+    for (const auto& v : check_includes(rel, quoted_includes(ss.str())))
       ADD_FAILURE() << v.file << " includes \"" << v.include << "\": " << v.why;
-    }
   }
-  for (const auto& p : pending())
-    EXPECT_TRUE(seen_pending.count(p)) << "fixed: remove \"" << p << "\" from pending() in tests/layering_test.cpp";
 }
 
 }  // namespace
