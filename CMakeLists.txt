@@ -107,12 +107,11 @@ file(GLOB USV_HOT_SOURCES CONFIGURE_DEPENDS
   integrators/*.cpp experiments/sim/*.cpp)
 list(APPEND USV_HOT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/analysis/metrics.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/experiments/run/recorder.cpp)
-# The set-up code among them: reading a scenario and resolving its controller and reference.
-# (The observer, disturbance and integrator registries stay hot: they construct the classes
-# defined in headers alone, ideal/none observers, no disturbance, the steppers, so those
-# classes' code is compiled there.)
-set(USV_SETUP_SOURCES controllers/registry.cpp references/registry.cpp experiments/sim/scenario.cpp
-    experiments/sim/channel_use.cpp)
+# The set-up code among them: reading a scenario and resolving its plug-ins. (The integrator
+# registry stays hot: the steppers are defined in their headers alone, for the run loop's
+# static calls, so constructing them there compiles their virtual step functions there.)
+set(USV_SETUP_SOURCES controllers/registry.cpp references/registry.cpp observers/registry.cpp
+    disturbances/registry.cpp experiments/sim/scenario.cpp experiments/sim/channel_use.cpp)
 list(TRANSFORM USV_SETUP_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM USV_HOT_SOURCES ${USV_SETUP_SOURCES})
 file(GLOB USV_COLD_SOURCES CONFIGURE_DEPENDS

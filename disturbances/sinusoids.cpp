@@ -192,4 +192,8 @@ json SinusoidsDisturbance::to_json() const {
   return j;
 }
 
+Vec3 NoDisturbance::eval(double) const { return Vec3::Zero(); }
+Vec3 NoDisturbance::rate(double) const { return Vec3::Zero(); }
+json NoDisturbance::to_json() const { return json{{"type", "none"}}; }
+
 }  // namespace usv

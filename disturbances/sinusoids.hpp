@@ -117,11 +117,12 @@ class SinusoidsGridEvaluator final : public DisturbanceGridEvaluator {
   double bias_[3] = {};
 };
 
+// Defined in sinusoids.cpp (hot), not here: the registry that constructs it is cold code.
 class NoDisturbance final : public Disturbance {
  public:
-  Vec3 eval(double) const override { return Vec3::Zero(); }
-  Vec3 rate(double) const override { return Vec3::Zero(); }
-  json to_json() const override { return json{{"type", "none"}}; }
+  Vec3 eval(double) const override;
+  Vec3 rate(double) const override;
+  json to_json() const override;
 };
 
 }  // namespace usv

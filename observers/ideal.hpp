@@ -1,5 +1,6 @@
 // Reference observers: "ideal" hands over the true disturbance and its time
-// derivative (the upper bound of any observer), "none" hands over zero.
+// derivative (the upper bound of any observer), "none" hands over zero. Defined in observers/ideal.cpp, a hot source, so that the
+// registry that constructs them (cold code, CMakeLists.txt) does not compile their evaluate.
 #pragma once
 
 #include <memory>
@@ -12,15 +13,12 @@ namespace usv {
 class IdealObserver final : public Observer {
  public:
   explicit IdealObserver(std::shared_ptr<const Disturbance> truth) : truth_(std::move(truth)) {}
-  int state_size() const override { return 0; }
-  void init_state(const VesselState&, double*) const override {}
-  void evaluate(double t, const VesselState&, const double*, DisturbanceEstimate& est, double*) const override {
-    est.tau_d_hat = truth_->eval(t);
-    est.tau_d_hat_dot = truth_->rate(t);
-  }
-  void add_input(const VesselState&, const Vec3&, const double*, double*) const override {}
-  bool reads_true_disturbance() const override { return true; }
-  json to_json() const override { return json{{"type", "ideal"}}; }
+  int state_size() const override;
+  void init_state(const VesselState&, double*) const override;
+  void evaluate(double t, const VesselState&, const double*, DisturbanceEstimate& est, double*) const override;
+  void add_input(const VesselState&, const Vec3&, const double*, double*) const override;
+  bool reads_true_disturbance() const override;
+  json to_json() const override;
 
  private:
   std::shared_ptr<const Disturbance> truth_;
@@ -28,14 +26,11 @@ class IdealObserver final : public Observer {
 
 class NoObserver final : public Observer {
  public:
-  int state_size() const override { return 0; }
-  void init_state(const VesselState&, double*) const override {}
-  void evaluate(double, const VesselState&, const double*, DisturbanceEstimate& est, double*) const override {
-    est.tau_d_hat.setZero();
-    est.tau_d_hat_dot.setZero();
-  }
-  void add_input(const VesselState&, const Vec3&, const double*, double*) const override {}
-  json to_json() const override { return json{{"type", "none"}}; }
+  int state_size() const override;
+  void init_state(const VesselState&, double*) const override;
+  void evaluate(double, const VesselState&, const double*, DisturbanceEstimate& est, double*) const override;
+  void add_input(const VesselState&, const Vec3&, const double*, double*) const override;
+  json to_json() const override;
 };
 
 }  // namespace usv
