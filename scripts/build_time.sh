@@ -44,7 +44,7 @@ rest="$command"
 while [ -n "$rest" ]; do
   part="${rest%% && *}"
   if [ "$part" = "$rest" ]; then rest=""; else rest="${rest#* && }"; fi
-  t0=$(date +%s.%N)
+  t0=$(date +%s%N)
   # A part is a fixed word list from README.md, run without a shell's expansion of user input.
   read -r -a words <<< "$part"
   (cd "$work/clone" && CCACHE_DISABLE=1 CI=true "${words[@]}" > "$work/part.log" 2>&1) || {
@@ -52,14 +52,18 @@ while [ -n "$rest" ]; do
     tail -20 "$work/part.log" >&2
     exit 1
   }
-  t1=$(date +%s.%N)
-  printf '%s\t%s\n' "$part" "$(echo "$t1 - $t0" | bc)" >> "$parts"
+  t1=$(date +%s%N)
+  printf '%s\t%s\n' "$part" "$(( (t1 - t0) / 1000000 ))" >> "$parts"  # milliseconds
+  # What the bootstrap installed: nothing on a machine that has the packages already.
+  case "$part" in bash\ scripts/bootstrap.sh*) sed -n 's/^bootstrap: installing //p' "$work/part.log" > "$work/installed" ;; esac
 done
 load_after="$(cut -d' ' -f1 /proc/loadavg)"
 
-"$py" - "$work/clone/build/.ninja_log" "$parts" "$out" "$which" "$command" "$commit" "$load_before" "$load_after" <<'PY'
-import json, os, platform, subprocess, sys
-log, parts_file, out, which, command, commit, lb, la = sys.argv[1:]
+"$py" - "$work/clone/build/.ninja_log" "$parts" "$out" "$which" "$command" "$commit" "$load_before" "$load_after" \
+  "$work/installed" <<'PY'
+import json, os, subprocess, sys
+log, parts_file, out, which, command, commit, lb, la, installed_file = sys.argv[1:]
+installed = open(installed_file).read().split() if os.path.exists(installed_file) else []
 steps = {}
 with open(log) as f:
     for line in f:
@@ -70,8 +74,8 @@ with open(log) as f:
 parts = []
 with open(parts_file) as f:
     for line in f:
-        text, seconds = line.rstrip("\n").split("\t")
-        parts.append({"command": text, "seconds": round(float(seconds), 1)})
+        text, ms = line.rstrip("\n").split("\t")
+        parts.append({"command": text, "seconds": round(int(ms) / 1000.0, 1)})
 gcc = subprocess.run(["g++", "--version"], capture_output=True, text=True).stdout.splitlines()[0]
 result = {
     "command": which,
@@ -81,6 +85,7 @@ result = {
     "compiler": gcc,
     "load_average_before": float(lb),
     "load_average_after": float(la),
+    "bootstrap_installed": installed,
     "parts": parts,
     "total_seconds": round(sum(p["seconds"] for p in parts), 1),
     "build_steps": len(steps),
