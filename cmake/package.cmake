@@ -21,8 +21,11 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # The packages of the shared libraries: computed with their versions by
 # dpkg-shlibdeps (dpkg-dev), which also finds those a build adds (the
 # sanitiser runtimes of -DUSVBENCH_SANITIZE=ON); named here without it.
+# CPack's DEB generator then also needs the `file` program (package file), which
+# a minimal Debian lacks: without it cpack failed on a fresh machine.
 find_program(USV_DPKG_SHLIBDEPS dpkg-shlibdeps)
-if(USV_DPKG_SHLIBDEPS)
+find_program(USV_FILE_PROGRAM file)
+if(USV_DPKG_SHLIBDEPS AND USV_FILE_PROGRAM)
   set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
   set(USV_DEB_LIBS "")
   set(USV_DEB_MPI_LIBS "")

@@ -30,3 +30,8 @@ set_target_properties(usvbench_cold usvbench_cli usvbench_bench_states PROPERTIE
 if(TARGET usvbench_bench_cold)
   set_target_properties(usvbench_bench_cold PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 endif()
+# The test sources, eight to a unit: each unit loads the tests' precompiled header and
+# instantiates GoogleTest's and nlohmann-json's templates once for its eight.
+if(TARGET usvbench_tests)
+  set_target_properties(usvbench_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE BATCH UNITY_BUILD_BATCH_SIZE 8)
+endif()

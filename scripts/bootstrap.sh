@@ -19,6 +19,7 @@ test_packages=(
   clang-14 libfuzzer-14-dev libomp-14-dev  # scripts/fuzz.sh: the libFuzzer harnesses of fuzz/
   libopenmpi-dev openmpi-bin               # usvbench-mpi and the MPI tests under mpirun
   valgrind                                 # callgrind: scripts/instructions.sh, claim C10 of `usvbench bench`
+  file                                     # cpack -G DEB (tests/install/deb_test.sh): CPack reads the binaries' type
   pybind11-dev python3-pybind11 python3-dev python3-pytest python3-numpy python3-pandas  # the Python module (python/), its tests
 )
 

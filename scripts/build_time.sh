@@ -3,7 +3,8 @@
 # measured as JSON (docs/performance/build_first.json and build_second.json are its output;
 # docs/performance.md quotes them and tests/build_times_doc_test.cpp checks the quotes).
 #
-# usage: scripts/build_time.sh first|second OUT.json
+# usage: scripts/build_time.sh first|second OUT.json [REV]
+#   REV  a commit to time instead of HEAD (its own README's command is run)
 #
 # The command is read from README.md (the indented line that starts with
 # `bash scripts/bootstrap.sh`, the first or the second one) and run in a clone made with
@@ -17,6 +18,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 which="${1-}"
 out="${2-}"
+rev="${3-HEAD}"
 case "$which" in
   first) index=0 ;;
   second) index=1 ;;
@@ -26,15 +28,17 @@ esac
 out="$(cd "$(dirname "$out")" && pwd)/$(basename "$out")"
 py=/usr/bin/python3
 
-mapfile -t commands < <(grep -E '^    bash scripts/bootstrap\.sh' "$root/README.md" | sed 's/^    //')
-[ "${#commands[@]}" -eq 2 ] || { echo "build_time.sh: README.md does not hold exactly two set-up commands" >&2; exit 1; }
-command="${commands[$index]}"
-
 work="$(mktemp -d /tmp/usvbench_build_time.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 trap 'exit 130' INT TERM
 git clone -q "$root" "$work/clone"
-commit="$(git -C "$work/clone" rev-parse HEAD)"
+commit="$(git -C "$work/clone" rev-parse --verify --end-of-options "$rev^{commit}")" ||
+  { echo "build_time.sh: $rev is not a commit of this repository" >&2; exit 2; }
+git -C "$work/clone" checkout -q --detach "$commit"
+
+mapfile -t commands < <(grep -E '^    bash scripts/bootstrap\.sh' "$work/clone/README.md" | sed 's/^    //')
+[ "${#commands[@]}" -eq 2 ] || { echo "build_time.sh: README.md does not hold exactly two set-up commands" >&2; exit 1; }
+command="${commands[$index]}"
 
 # The parts of the command, split at ` && ` (none of them holds one inside).
 parts="$work/parts.tsv"

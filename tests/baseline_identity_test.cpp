@@ -22,12 +22,12 @@
 namespace usv {
 namespace {
 
-struct SurfaceValues {
+struct BaselineSurfaces {
   double s1, s2, ue, ve_dot, b;
 };
 
 // s1, s2 from the controller itself; ve' and b recomputed from the model.
-SurfaceValues surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
+BaselineSurfaces baseline_surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
   StateVec dx(x.size());
   Sample smp;
   loop.derivative(t, x, dx, &smp);
@@ -41,8 +41,8 @@ SurfaceValues surfaces(const ClosedLoop& loop, double t, const StateVec& x) {
   return {smp.diag[kChS1], smp.diag[kChS2], smp.diag[kChUe], v_dot - w.alpha_v_dot, m.m22 * w.alpha_u - m.m11 * u};
 }
 
-using Law = std::function<void(const SurfaceValues&, double& s1_law, double& s2_law)>;
-using Select = std::function<bool(const SurfaceValues&)>;
+using Law = std::function<void(const BaselineSurfaces&, double& s1_law, double& s2_law)>;
+using Select = std::function<bool(const BaselineSurfaces&)>;
 
 // Random states around the reference; central differences along the flow.
 // h: the central-difference step (truncation error O(h^2) times the third
@@ -59,11 +59,11 @@ void check_identities(const Scenario& sc, std::uint64_t seed, const Select& sele
     const RefPoint ref = sc.reference->eval(t);
     test::scatter_vessel_state(x, ref, gen);
     x[6] = 2.0 * U(gen);  // ∫ue
-    const SurfaceValues sv = surfaces(loop, t, x);
+    const BaselineSurfaces sv = baseline_surfaces(loop, t, x);
     if (!select(sv)) continue;
     StateVec dx(x.size());
     loop.derivative(t, x, dx);
-    const SurfaceValues sp = surfaces(loop, t + h, x + h * dx), sm = surfaces(loop, t - h, x - h * dx);
+    const BaselineSurfaces sp = baseline_surfaces(loop, t + h, x + h * dx), sm = baseline_surfaces(loop, t - h, x - h * dx);
     const double s1_fd = (sp.s1 - sm.s1) / (2 * h), s2_fd = (sp.s2 - sm.s2) / (2 * h);
     double s1_law, s2_law;
     law(sv, s1_law, s2_law);
@@ -89,14 +89,14 @@ void check_smc(const Scenario& sc, std::uint64_t seed, double min_abs_s, double 
   const auto& m = sc.nominal;
   check_identities(
       sc, seed,
-      [&](const SurfaceValues& sv) {
+      [&](const BaselineSurfaces& sv) {
         // Away from the switching surfaces (sign flips, sat kinks) and the b guard.
         auto away = [&](double s) {
           return std::fabs(s) > min_abs_s && std::fabs(std::fabs(s) - P.sat_delta) > 0.05 * P.sat_delta;
         };
         return away(sv.s1) && away(sv.s2) && std::fabs(sv.s1) < max_abs_s1 && std::fabs(sv.b) > 10 * P.b_min;
       },
-      [&](const SurfaceValues& sv, double& s1_law, double& s2_law) {
+      [&](const BaselineSurfaces& sv, double& s1_law, double& s2_law) {
         s1_law = -P.k1s * c->switching(sv.s1) / m.m11;
         s2_law = -sv.b * P.k2s * c->switching(sv.s2) / (m.m22 * m.m33);
       });
@@ -128,12 +128,12 @@ void check_nftsm(const Scenario& sc, std::uint64_t seed, bool boundary_layer = f
   const double r1 = double(P.p1) / P.q1, r2 = double(P.p2) / P.q2;
   check_identities(
       sc, seed,
-      [&](const SurfaceValues& sv) {
+      [&](const BaselineSurfaces& sv) {
         auto away = [&](double s) { return std::fabs(std::fabs(s) - P.sat_delta) > 0.05 * P.sat_delta; };
         return away(sv.s1) && away(sv.s2) && std::fabs(sv.b) > 10 * P.b_min && std::fabs(sv.ve_dot) > 1e-3 &&
                std::fabs(sv.ue) > 1e-3 && (!boundary_layer || std::fabs(sv.s1) < 0.95 * P.sat_delta);
       },
-      [&](const SurfaceValues& sv, double& s1_law, double& s2_law) {
+      [&](const BaselineSurfaces& sv, double& s1_law, double& s2_law) {
         s1_law = -P.kb1 * r1 * abs_pow(sv.ue, r1 - 1) * P.lambda1 * sat(sv.s1, P.sat_delta) / m.m11;
         s2_law = -P.kb2 * r2 * abs_pow(sv.ve_dot, r2 - 1) * sv.b * P.lambda2 * sat(sv.s2, P.sat_delta) /
                  (m.m22 * m.m33);

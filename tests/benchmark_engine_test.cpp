@@ -48,7 +48,7 @@ json small_suite() {
             {"full", {{"budget", 30}, {"tuning_seeds", 3}, {"train_draws", 3}, {"heldout", 100}}}}}};
 }
 
-std::string error_of(const json& j, const SuiteOverrides& o = {}) {
+std::string design_error_of(const json& j, const SuiteOverrides& o = {}) {
   try {
     check_design(suite_from_json(j, "", o), false);
   } catch (const InputError& e) {
@@ -75,25 +75,25 @@ class BenchmarkEngineTest : public test::TempDirTest {
 TEST(BenchmarkSuite, EveryBadKeyIsNamed) {
   json j = small_suite();
   j["tasks"][0]["horizn"] = 4;
-  EXPECT_NE(error_of(j).find("tasks.0.horizn"), std::string::npos) << error_of(j);
+  EXPECT_NE(design_error_of(j).find("tasks.0.horizn"), std::string::npos) << design_error_of(j);
   j = small_suite();
   j["tasks"][1]["name"] = "overall";
-  EXPECT_NE(error_of(j).find("tasks.1.name"), std::string::npos);
+  EXPECT_NE(design_error_of(j).find("tasks.1.name"), std::string::npos);
   j = small_suite();
   j["profiles"].erase("full");
-  EXPECT_NE(error_of(j).find("profiles.full"), std::string::npos);
+  EXPECT_NE(design_error_of(j).find("profiles.full"), std::string::npos);
   j = small_suite();
   j["controllers"][1]["parameters"][0]["low"] = -1;
-  EXPECT_NE(error_of(j).find("controllers.1.parameters.0.low"), std::string::npos) << error_of(j);
+  EXPECT_NE(design_error_of(j).find("controllers.1.parameters.0.low"), std::string::npos) << design_error_of(j);
   j = small_suite();
   j["tasks"][0]["variables"] = {{{"key", "controller.lambda1"}, {"distribution", "uniform"}, {"low", 1}, {"high", 2}}};
-  EXPECT_NE(error_of(j).find("tasks.0.variables"), std::string::npos);
+  EXPECT_NE(design_error_of(j).find("tasks.0.variables"), std::string::npos);
   j = small_suite();
   j["optimizer"]["budget"] = 5;
-  EXPECT_NE(error_of(j).find("optimizer.budget"), std::string::npos);
+  EXPECT_NE(design_error_of(j).find("optimizer.budget"), std::string::npos);
   SuiteOverrides medium;
   medium.profile = "medium";
-  EXPECT_NE(error_of(small_suite(), medium).find("--profile"), std::string::npos);
+  EXPECT_NE(design_error_of(small_suite(), medium).find("--profile"), std::string::npos);
 }
 
 // Family (baselines x (tasks + overall)) = 1 x 3; the smallest Holm p at n pairs is
@@ -101,7 +101,7 @@ TEST(BenchmarkSuite, EveryBadKeyIsNamed) {
 TEST(BenchmarkSuite, DesignCheckRefusesAFamilyThatCannotConclude) {
   SuiteOverrides six;
   six.heldout = 6;
-  const std::string m = error_of(small_suite(), six);
+  const std::string m = design_error_of(small_suite(), six);
   EXPECT_NE(m.find("profiles.quick.heldout"), std::string::npos) << m;
   EXPECT_NE(m.find("at least 7"), std::string::npos) << m;
   EXPECT_NE(m.find("statistics.alpha"), std::string::npos) << m;
@@ -126,7 +126,7 @@ TEST(BenchmarkSuite, HeldOutDrawsAreNeverTrainingDraws) {
   json j = small_suite();
   j.erase("variables");
   j["tasks"][0].erase("variables");
-  EXPECT_NE(error_of(j).find("held-out draws equal training draws"), std::string::npos) << error_of(j);
+  EXPECT_NE(design_error_of(j).find("held-out draws equal training draws"), std::string::npos) << design_error_of(j);
 }
 
 TEST_F(BenchmarkEngineTest, FilesOfTheRunStages) {

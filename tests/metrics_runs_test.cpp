@@ -18,7 +18,7 @@
 namespace usv {
 namespace {
 
-double rel(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
+using test::rel;
 
 // ---------------------------------------------------------------------------
 // Whole runs.

@@ -37,7 +37,7 @@ RunMetrics feed(long n, double h, F make, double band = 1.0, double steady_start
   return acc.result(st);
 }
 
-double rel(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
+using test::rel;
 
 TEST(MetricsAccumulator, RampGivesTheTrapezoidValuesOfIaeIseItae) {
   // e_p = a t on [0, T] with step h. The trapezoid is exact for the linear IAE,

@@ -33,8 +33,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::slurp;
 
-pid_t spawn(const std::vector<std::string>& argv, const std::string& log) { return test::spawn_logged(argv, log); }
-
 // The exit code of `pid` within `seconds` (128 + signal when killed), or -1 after killing it.
 int wait_bounded(pid_t pid, double seconds) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -70,7 +68,7 @@ TEST_F(MpiInterruptTest, SignalToMpirunEndsTheJobWithoutALockAndResumeFinishesTh
   for (const int sig : {SIGINT, SIGTERM}) {
     SCOPED_TRACE(sig);
     const std::string out = (root_ / ("out" + std::to_string(sig))).string();
-    const pid_t job = spawn({USVBENCH_MPIRUN, "--allow-run-as-root", "--oversubscribe", "-n", "2", USVBENCH_MPI_BINARY,
+    const pid_t job = test::spawn_logged({USVBENCH_MPIRUN, "--allow-run-as-root", "--oversubscribe", "-n", "2", USVBENCH_MPI_BINARY,
                              "montecarlo", sw, "--out", out, "--no-figures", "--threads", "1"},
                             out + ".log");
     ASSERT_GT(job, 0);
@@ -93,7 +91,7 @@ TEST_F(MpiInterruptTest, SignalToMpirunEndsTheJobWithoutALockAndResumeFinishesTh
   }
   // --resume finishes an interrupted folder (one process).
   const std::string out = (root_ / ("out" + std::to_string(SIGINT))).string();
-  const pid_t p = spawn({USVBENCH_BINARY, "montecarlo", sw, "--out", out, "--no-figures", "--resume"}, out + ".resume");
+  const pid_t p = test::spawn_logged({USVBENCH_BINARY, "montecarlo", sw, "--out", out, "--no-figures", "--resume"}, out + ".resume");
   EXPECT_EQ(wait_bounded(p, 300), 0) << slurp(out + ".resume");
   EXPECT_TRUE(fs::exists(out + "/runs.csv"));
 }
@@ -101,7 +99,7 @@ TEST_F(MpiInterruptTest, SignalToMpirunEndsTheJobWithoutALockAndResumeFinishesTh
 TEST_F(MpiInterruptTest, ALockFileLeftByAKilledHolderRefusesNothing) {
   const fs::path d = root_ / "stale";
   fs::create_directories(d);
-  const pid_t dead = spawn({"true"}, (root_ / "true.log").string());
+  const pid_t dead = test::spawn_logged({"true"}, (root_ / "true.log").string());
   ASSERT_EQ(wait_bounded(dead, 30), 0);
   std::ofstream(d / kLockFileName) << dead << "\n";  // as a SIGKILLed holder leaves it
   {

@@ -31,15 +31,13 @@ namespace {
 namespace fs = std::filesystem;
 using test::slurp;
 
-pid_t spawn(const std::vector<std::string>& argv, const std::string& log) { return test::spawn_logged(argv, log); }
-
 int wait_for(pid_t pid) {
   int status = 0;
   if (waitpid(pid, &status, 0) != pid) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-int run(const std::vector<std::string>& argv, const std::string& log) { return wait_for(spawn(argv, log)); }
+int run(const std::vector<std::string>& argv, const std::string& log) { return wait_for(test::spawn_logged(argv, log)); }
 
 std::vector<std::string> mpirun(int n) {
   return {USVBENCH_MPIRUN, "--allow-run-as-root", "--oversubscribe", "-n", std::to_string(n), USVBENCH_MPI_BINARY};
@@ -112,7 +110,7 @@ TEST(MpiMonteCarlo, AKilledRankEndsTheJobAndResumeCompletesItToTheSameBytes) {
   auto argv = mpirun(3);
   for (const char* a : {"montecarlo", sweep.c_str(), "--out", out.c_str(), "--no-figures", "--threads", "1"})
     argv.push_back(a);
-  const pid_t job = spawn(argv, out + ".log");
+  const pid_t job = test::spawn_logged(argv, out + ".log");
   ASSERT_GT(job, 0);
   // Wait until the journal holds a few rows, then kill rank 1.
   pid_t victim = -1;

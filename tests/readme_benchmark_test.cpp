@@ -36,10 +36,7 @@ std::string f2(double v) {
   return b;
 }
 
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(' '), b = s.find_last_not_of(' ');
-  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
-}
+using test::trim;
 
 // The README's text between the benchmark markers.
 std::string section() {

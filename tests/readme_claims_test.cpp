@@ -23,10 +23,7 @@ namespace {
 using test::slurp;
 using test::source_path;
 
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(' '), b = s.find_last_not_of(' ');
-  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
-}
+using test::trim;
 
 // The cells of the README's claims rows, "| C1 | ... |", keyed by id.
 std::map<std::string, std::vector<std::string>> readme_claim_rows() {

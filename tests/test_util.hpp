@@ -2,6 +2,7 @@
 #pragma once
 
 #include "test_paths.hpp"
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -14,6 +15,15 @@
 namespace usv::test {
 
 inline std::string source_path(const std::string& rel) { return std::string(USVBENCH_SOURCE_DIR) + "/" + rel; }
+
+// |a - b| / |b|, with |b| at least 1e-300.
+inline double rel(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
+
+// s without leading and trailing spaces.
+inline std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(' '), b = s.find_last_not_of(' ');
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
 
 // J(psi), the planar rotation of eq. 1, from std::cos, std::sin.
 inline Mat3 rotation(double psi) {
