@@ -11,8 +11,8 @@ endif()
 option(USVBENCH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(USVBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(USVBENCH_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
-option(USVBENCH_PCH "Precompile the heavy third-party headers (nlohmann-json, Eigen, CLI11)" ON)
-option(USVBENCH_UNITY "Compile the cold sources (command line, I/O, tuning, ...) one folder per translation unit" ON)
+option(USVBENCH_PCH "Precompile the heavy third-party headers (nlohmann-json, Eigen; GoogleTest for the tests)" ON)
+option(USVBENCH_UNITY "Compile the cold sources (command line, I/O, tuning, tests, ...) in a few translation units (cmake/unity.cmake)" ON)
 option(USVBENCH_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang; see scripts/fuzz.sh)" OFF)
 
 # A missing dependency stops configure with the Debian package that provides it.
