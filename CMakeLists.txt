@@ -101,7 +101,23 @@ endif()
 #   byte-identical. docs/performance.md, "Set-up and build time", has the measurements.
 set(USVBENCH_COLD_OPT "-Og" CACHE STRING
     "Optimisation flags of the code outside the closed loop (empty: the build type's)")
-set(USV_COLD_FLAGS $<$<NOT:$<CONFIG:Debug>>:${USVBENCH_COLD_OPT}>)
+# A value is a list of flags, written with spaces or semicolons. Flags that change floating-point
+# results are refused: the cold code's results must be the same bits as at the hot code's level.
+string(REPLACE ";" " " USV_COLD_OPT_TEXT "${USVBENCH_COLD_OPT}")
+separate_arguments(USV_COLD_OPT_LIST UNIX_COMMAND "${USV_COLD_OPT_TEXT}")
+foreach(flag IN LISTS USV_COLD_OPT_LIST)
+  if(flag MATCHES "^-(Ofast|ffast-math|funsafe-math-optimizations|ffinite-math-only|fassociative-math|freciprocal-math|fno-signed-zeros|ffp-contract=fast|march=|mfma|mavx)")
+    message(FATAL_ERROR "USVBENCH_COLD_OPT: ${flag} changes floating-point results (the cold code must give the "
+                        "same bits as the hot code); use an optimisation level such as -Og, -O1, -O2 or -O3")
+  endif()
+  if(NOT flag MATCHES "^-")
+    message(FATAL_ERROR "USVBENCH_COLD_OPT: \"${flag}\" is not a compiler flag (expected e.g. -Og)")
+  endif()
+endforeach()
+set(USV_COLD_FLAGS "")
+foreach(flag IN LISTS USV_COLD_OPT_LIST)
+  list(APPEND USV_COLD_FLAGS "$<$<NOT:$<CONFIG:Debug>>:${flag}>")
+endforeach()
 file(GLOB USV_HOT_SOURCES CONFIGURE_DEPENDS
   plants/*.cpp references/*.cpp disturbances/*.cpp controllers/*.cpp observers/*.cpp
   integrators/*.cpp experiments/sim/*.cpp)

@@ -15,11 +15,15 @@ if(GIT_FOUND)
 endif()
 set(USV_BENCH_BUILD_TYPE "${CMAKE_BUILD_TYPE}")
 string(TOUPPER "${CMAKE_BUILD_TYPE}" USV_BT_UPPER)
-# The flags every source is compiled with: the cache's and the top level's add_compile_options
+# The flags every source is compiled with (the hot code's, then the cold code's USVBENCH_COLD_OPT): the cache's and the top level's add_compile_options
 # (-fno-math-errno, the sanitizers when on).
 get_property(USV_DIR_COMPILE_OPTIONS DIRECTORY PROPERTY COMPILE_OPTIONS)
 string(JOIN " " USV_DIR_COMPILE_OPTIONS ${USV_DIR_COMPILE_OPTIONS})
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${USV_BT_UPPER}} ${USV_DIR_COMPILE_OPTIONS}" USV_BENCH_CXX_FLAGS)
+if(USV_COLD_OPT_LIST AND NOT USV_BT_UPPER STREQUAL "DEBUG")
+  string(JOIN " " USV_COLD_OPT_TEXT ${USV_COLD_OPT_LIST})
+  string(APPEND USV_BENCH_CXX_FLAGS "; cold code: ${USV_COLD_OPT_TEXT}")
+endif()
 string(REPLACE "\"" "\\\"" USV_BENCH_CXX_FLAGS "${USV_BENCH_CXX_FLAGS}")
 configure_file(bench_build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/bench_build_info.hpp @ONLY)
 

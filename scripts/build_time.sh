@@ -22,10 +22,13 @@ rev="${3-HEAD}"
 case "$which" in
   first) index=0 ;;
   second) index=1 ;;
-  *) echo "usage: scripts/build_time.sh first|second OUT.json" >&2; exit 2 ;;
+  *) echo "usage: scripts/build_time.sh first|second OUT.json [REV]" >&2; exit 2 ;;
 esac
-[ -n "$out" ] || { echo "usage: scripts/build_time.sh first|second OUT.json" >&2; exit 2; }
-out="$(cd "$(dirname "$out")" && pwd)/$(basename "$out")"
+[ -n "$out" ] || { echo "usage: scripts/build_time.sh first|second OUT.json [REV]" >&2; exit 2; }
+out_dir="$(cd "$(dirname "$out")" 2>/dev/null && pwd)" ||
+  { echo "$(basename "$0"): the folder of $out does not exist" >&2; exit 2; }
+out="$out_dir/$(basename "$out")"
+[ ! -d "$out" ] || { echo "$(basename "$0"): $out is a folder; give a file name" >&2; exit 2; }
 py=/usr/bin/python3
 
 work="$(mktemp -d /tmp/usvbench_build_time.XXXXXX)"

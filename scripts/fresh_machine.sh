@@ -16,7 +16,10 @@ case "$which" in first|second) ;; *) echo "usage: scripts/fresh_machine.sh first
 [ -n "$out" ] || { echo "usage: scripts/fresh_machine.sh first|second OUT.json" >&2; exit 2; }
 [ "$(id -u)" -eq 0 ] || { echo "fresh_machine.sh: needs root (debootstrap, chroot, mount)" >&2; exit 2; }
 command -v debootstrap >/dev/null || { echo "fresh_machine.sh: apt-get install -y debootstrap" >&2; exit 2; }
-out="$(cd "$(dirname "$out")" && pwd)/$(basename "$out")"
+out_dir="$(cd "$(dirname "$out")" 2>/dev/null && pwd)" ||
+  { echo "$(basename "$0"): the folder of $out does not exist" >&2; exit 2; }
+out="$out_dir/$(basename "$out")"
+[ ! -d "$out" ] || { echo "$(basename "$0"): $out is a folder; give a file name" >&2; exit 2; }
 
 work="$(mktemp -d /var/tmp/usvbench_fresh.XXXXXX)"
 sys="$work/root"
